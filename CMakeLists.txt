@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.16)
+project(libquad VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(LQ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LQ_BUILD_TESTS "Build the Catch2 tests" ON)
+
+find_package(OpenMesh REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+
+add_compile_options(-Wall -Wextra)
+# OpenMesh's headers are not ours: include them as system headers so their
+# warnings do not drown ours.
+add_library(lq_deps INTERFACE)
+target_include_directories(lq_deps SYSTEM INTERFACE ${OPENMESH_INCLUDE_DIRS})
+target_link_libraries(lq_deps INTERFACE OpenMeshCore Eigen3::Eigen Boost::boost)
+target_compile_definitions(lq_deps INTERFACE _USE_MATH_DEFINES)
+if(LQ_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# One static library per stage folder of libquad/, with its dependencies.
+function(lq_module name)
+  file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/libquad/${name}/*.cpp)
+  if(sources)
+    add_library(lq_${name} STATIC ${sources})
+    set(scope PUBLIC)
+  else()
+    add_library(lq_${name} INTERFACE)  # a stage still being written: headers only
+    set(scope INTERFACE)
+  endif()
+  target_include_directories(lq_${name} ${scope} ${PROJECT_SOURCE_DIR}/libquad)
+  target_link_libraries(lq_${name} ${scope} lq_deps ${ARGN})
+endfunction()
+
+lq_module(core)
+lq_module(io lq_core)
+lq_module(classify lq_core)
+lq_module(quality lq_core)
+lq_module(quad lq_core)
+lq_module(optimize lq_core lq_quality)
+lq_module(pipeline lq_io lq_classify lq_quad lq_optimize lq_quality)
+
+# Every tools/<name>.cpp is an executable <name>.
+file(GLOB tool_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/*.cpp)
+foreach(source ${tool_sources})
+  get_filename_component(tool ${source} NAME_WE)
+  add_executable(${tool} ${source})
+  target_link_libraries(${tool} PRIVATE lq_pipeline)
+endforeach()
+
+if(LQ_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()

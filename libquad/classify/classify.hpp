@@ -1,0 +1,27 @@
+// Classification: surfaces, feature curves and corners of a model.
+#pragma once
+
+#include "core/model.hpp"
+
+namespace lq {
+
+struct ClassifyOptions {
+  double angle = 40.0;  // feature dihedral threshold, degrees (between face normals)
+  double corner_angle = 60.0;  // a curve vertex where the curve turns by more than this is a corner
+  bool use_input_surfaces = true;  // keep input surface ids (tags, groups, colors) when present
+};
+
+struct ClassifyReport {
+  int surfaces = 0, curves = 0, corners = 0;
+  int nonmanifold_edges = 0;  // model edges with 3+ faces (counted once)
+  int boundary_loops = 0;     // open boundary cycles
+  int feature_edges = 0;      // model edges on curves (counted once)
+};
+
+// Sets f:surface (0..n-1), e:curve (curve id or kNone), v:corner, num_surfaces,
+// and model.curves. Feature edges: surface boundaries, dihedral angle above
+// options.angle, open boundary edges, non-manifold edges, and edges already
+// marked with e:curve != kNone (user curves, MSH lines).
+ClassifyReport classify(Model& model, const ClassifyOptions& options = {});
+
+}  // namespace lq
