@@ -28,5 +28,11 @@ foreach(dir ${test_dirs})
     LQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LQ_DEV_MODELS="${PROJECT_SOURCE_DIR}/../shared/models/dev"
     LQ_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  catch_discover_tests(test_${module} TEST_PREFIX "${module}: ")
+  # Unit tests run everywhere, also under the sanitizers; e2e runs the tools on whole models.
+  if(module STREQUAL "e2e")
+    set(label e2e)
+  else()
+    set(label unit)
+  endif()
+  catch_discover_tests(test_${module} TEST_PREFIX "${module}: " PROPERTIES LABELS ${label})
 endforeach()

@@ -429,12 +429,16 @@ MeshSoup model_to_soup(const ModelT<Mesh>& model) {
   }
   if (std::any_of(label.begin(), label.end(), [](int l) { return l != ModelT<Mesh>::kNone; }))
     soup.vertex_label = std::move(label);
+  // A model not yet classified has no surface ids: write none rather than all 0.
+  const bool has_surfaces = std::any_of(model.mesh.faces_begin(), model.mesh.faces_end(), [&](FaceHandle f) {
+    return model.surface(f) != ModelT<Mesh>::kNone;
+  });
   std::vector<int> fv;
   for (auto f : model.mesh.faces()) {
     if (f.deleted()) continue;
     fv.clear();
     for (auto v : f.vertices()) fv.push_back(model.model_vertex(v));
-    soup.add_face(fv.data(), fv.size(), std::max(0, model.surface(f)));
+    soup.add_face(fv.data(), fv.size(), has_surfaces ? std::max(0, model.surface(f)) : -1);
   }
   soup.surface_names = model.surface_names;
   return soup;

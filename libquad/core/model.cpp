@@ -159,6 +159,7 @@ QuadModel make_poly_model(const Model& tri, const std::vector<std::vector<Vertex
     if (!v.deleted()) poly.mesh.property(poly.v_next_copy, map[v.idx()]) = map[tri.next_copy(v).idx()];
   poly.num_model_vertices = tri.num_model_vertices;
   poly.num_surfaces = tri.num_surfaces;
+  poly.classified = tri.classified;
   poly.surface_names = tri.surface_names;
 
   std::vector<VertexHandle> corners;

@@ -37,6 +37,7 @@ class ModelT {
 
   int num_model_vertices = 0;
   int num_surfaces = 0;
+  bool classified = false;                 // surfaces, curves and corners are final
   std::vector<std::string> surface_names;  // optional, index = surface id
   std::vector<Curve> curves;               // derived from e:curve by update_curves()
 

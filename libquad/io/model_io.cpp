@@ -1,0 +1,114 @@
+#include "io/model_io.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace lq {
+namespace {
+
+std::vector<std::string> read_lines(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the sidecar file");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+void write_lines_atomically(const std::string& path, const std::vector<std::string>& lines) {
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream out(temporary);
+    for (const std::string& line : lines) out << line << '\n';
+    if (!out) {
+      std::remove(temporary.c_str());
+      throw InputError(path + ": cannot write the sidecar file");
+    }
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    std::remove(temporary.c_str());
+    throw InputError(path + ": cannot write the sidecar file");
+  }
+}
+
+// The soup to write: mesh, records, and the curves as line elements (MSH).
+template <class Mesh>
+MeshSoup soup_with_records(const ModelT<Mesh>& model) {
+  ModelT<Mesh> compacted = model;
+  compact(compacted);
+  MeshSoup soup = model_to_soup(compacted);
+  soup.sidecar = format_sidecar(sidecar_of(compacted));
+  for (std::size_t id = 0; id < compacted.curves.size(); ++id) {
+    const auto& chain = compacted.curves[id].vertices;
+    for (std::size_t i = 0; i + 1 < chain.size(); ++i) {
+      soup.lines.push_back({chain[i], chain[i + 1]});
+      soup.line_tag.push_back(static_cast<int>(id));
+    }
+  }
+  return soup;
+}
+
+template <class Mesh>
+ModelT<Mesh> model_from_soup(const MeshSoup& soup, const std::vector<std::string>& records,
+                             const BuildOptions& options, BuildReport* report, const std::string& name) {
+  BuildReport local;
+  ModelT<Mesh> model = build_model<Mesh>(soup, options, &local);
+  // Input lines (MSH curves) only mark features; recorded curves replace them.
+  if (!records.empty()) apply_sidecar(parse_sidecar(records, name), local.point_model, model, name);
+  if (report) *report = std::move(local);
+  return model;
+}
+
+}  // namespace
+
+std::string sidecar_path(const std::string& mesh_path) {
+  const std::size_t slash = mesh_path.find_last_of('/');
+  const std::size_t dot = mesh_path.find_last_of('.');
+  const bool has_extension = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  return (has_extension ? mesh_path.substr(0, dot) : mesh_path) + ".lq";
+}
+
+template <class Mesh>
+ModelT<Mesh> read_model(const std::string& path, const ModelReadOptions& options, BuildReport* report) {
+  ReadOptions read;
+  read.format = options.format;
+  const MeshSoup soup = read_mesh(path, read);
+  std::vector<std::string> records = soup.sidecar;
+  if (records.empty() && path != "-") {
+    const std::string side = sidecar_path(path);
+    if (std::ifstream(side).good()) records = read_lines(side);
+  }
+  return model_from_soup<Mesh>(soup, records, options.build, report, path);
+}
+
+template <class Mesh>
+void write_model(const std::string& path, const ModelT<Mesh>& model, const WriteOptions& options) {
+  MeshSoup soup = soup_with_records(model);
+  if (path == "-") {
+    write_mesh(path, soup, options);  // records travel inside the OBJ stream
+    return;
+  }
+  const std::vector<std::string> records = std::move(soup.sidecar);
+  soup.sidecar.clear();
+  write_lines_atomically(sidecar_path(path), records);
+  write_mesh(path, soup, options);
+}
+
+template <class Mesh>
+ModelT<Mesh> handoff(const ModelT<Mesh>& model) {
+  MeshSoup soup = soup_with_records(model);
+  soup.lines.clear();  // an OBJ stream carries no line elements
+  soup.line_tag.clear();
+  return model_from_soup<Mesh>(soup, soup.sidecar, BuildOptions{}, nullptr, "-");
+}
+
+template Model read_model(const std::string&, const ModelReadOptions&, BuildReport*);
+template QuadModel read_model(const std::string&, const ModelReadOptions&, BuildReport*);
+template void write_model(const std::string&, const Model&, const WriteOptions&);
+template void write_model(const std::string&, const QuadModel&, const WriteOptions&);
+template Model handoff(const Model&);
+template QuadModel handoff(const QuadModel&);
+
+}  // namespace lq

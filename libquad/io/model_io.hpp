@@ -1,0 +1,38 @@
+// Reading and writing whole models: the mesh file plus its sidecar records,
+// either beside it (out.obj + out.lq) or, on a pipe, inside the OBJ stream.
+#pragma once
+
+#include <string>
+
+#include "core/build.hpp"
+#include "io/mesh_io.hpp"
+#include "io/sidecar.hpp"
+
+namespace lq {
+
+struct ModelReadOptions {
+  Format format = Format::Auto;
+  BuildOptions build;
+};
+
+// Reads the mesh ("-" = stdin), builds the model (repairs in *report) and
+// applies the sidecar records that come with it.
+template <class Mesh>
+ModelT<Mesh> read_model(const std::string& path, const ModelReadOptions& options = {},
+                        BuildReport* report = nullptr);
+
+// Writes mesh and records ("-" = stdout, records inline); files are written
+// to temporary names and renamed, so a failure leaves nothing behind.
+template <class Mesh>
+void write_model(const std::string& path, const ModelT<Mesh>& model, const WriteOptions& options = {});
+
+// What the next stage of a pipe would read: the model written and read back,
+// in memory. quadmesh hands each stage's result over this way, so that it
+// gives exactly the mesh of the piped tools.
+template <class Mesh>
+ModelT<Mesh> handoff(const ModelT<Mesh>& model);
+
+// The path of the sidecar file that belongs to a mesh path: "a/b.obj" -> "a/b.lq".
+std::string sidecar_path(const std::string& mesh_path);
+
+}  // namespace lq

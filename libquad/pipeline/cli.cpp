@@ -1,0 +1,106 @@
+#include "pipeline/cli.hpp"
+
+#include <cmath>
+#include <iostream>
+#include <new>
+
+#include "core/error.hpp"
+
+namespace lq::cli {
+
+CommandLine::CommandLine(std::string tool, std::string synopsis, std::vector<Flag> flags)
+    : tool_(std::move(tool)), synopsis_(std::move(synopsis)), flags_(std::move(flags)) {}
+
+bool CommandLine::parse(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word == "--help" || word == "-h") {
+      std::cout << "usage: " << tool_ << " " << synopsis_ << "\n\noptions:\n";
+      for (const Flag& f : flags_) {
+        std::string left = f.name + (f.arg.empty() ? "" : " " + f.arg);
+        left.resize(std::max<std::size_t>(left.size() + 1, 22), ' ');
+        std::cout << "  " << left << f.help << "\n";
+      }
+      std::cout << "  --help                show this help\n  --version             print the version\n";
+      return false;
+    }
+    if (word == "--version") {
+      std::cout << tool_ << " (libquad) 0.1.0\n";
+      return false;
+    }
+    if (word.size() > 1 && word[0] == '-') {
+      const Flag* flag = nullptr;
+      for (const Flag& f : flags_)
+        if (f.name == word) flag = &f;
+      if (!flag) throw UsageError("unknown option " + word + " (see --help)");
+      if (flag->arg.empty()) {
+        values_[word] = "1";
+      } else {
+        if (i + 1 >= argc) throw UsageError("option " + word + " needs a value " + flag->arg);
+        values_[word] = argv[++i];
+      }
+    } else {
+      positional_.push_back(word);
+    }
+  }
+  return true;
+}
+
+std::string CommandLine::text(const std::string& name, const std::string& fallback) const {
+  auto it = values_.find(name);
+  return it == values_.end() ? fallback : it->second;
+}
+
+double CommandLine::number(const std::string& name, double fallback) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) return fallback;
+  char* end = nullptr;
+  const double value = std::strtod(it->second.c_str(), &end);
+  if (end == it->second.c_str() || *end != '\0' || !std::isfinite(value))
+    throw UsageError("option " + name + " needs a number, not '" + it->second + "'");
+  return value;
+}
+
+int CommandLine::integer(const std::string& name, int fallback) const {
+  const double value = number(name, fallback);
+  if (value != std::floor(value) || std::fabs(value) > 2e9)
+    throw UsageError("option " + name + " needs an integer, not '" + text(name) + "'");
+  return static_cast<int>(value);
+}
+
+std::string CommandLine::input() const {
+  if (positional_.size() > 1) throw UsageError("one input file expected (see --help)");
+  return positional_.empty() ? "-" : positional_[0];
+}
+
+std::vector<Flag> common_flags() {
+  return {
+      {"-o", "OUT", "output file (default -: OBJ on stdout)"},
+      {"--angle", "DEG", "feature dihedral angle threshold (default 40)"},
+      {"--weld-tol", "D", "weld points closer than D (default 0: exact duplicates)"},
+      {"--stats", "FILE", "write the stats JSON to FILE"},
+      {"--threads", "N", "worker threads (default 1)"},
+      {"-q", "", "quiet: no warnings on stderr"},
+      {"-v", "", "verbose: stage timings on stderr"},
+  };
+}
+
+int run(const std::string& tool, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const UsageError& e) {
+    std::cerr << tool << ": " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const InputError& e) {
+    std::cerr << tool << ": " << e.what() << "\n";
+    return kExitInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << tool << ": out of memory\n";
+    return kExitMeshing;
+  } catch (const std::exception& e) {
+    std::cerr << tool << ": meshing failed: " << e.what() << "\n";
+    return kExitMeshing;
+  }
+}
+
+}  // namespace lq::cli

@@ -1,0 +1,55 @@
+// The command-line conventions every tool shares (DESIGN.md, "Commands"):
+// declared flags with generated --help, --version, exit codes 0/2/3/4 and a
+// one-line error on stderr.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace lq::cli {
+
+constexpr int kExitOk = 0, kExitUsage = 2, kExitInput = 3, kExitMeshing = 4;
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Flag {
+  std::string name;  // "--size" or "-o"
+  std::string arg;   // value placeholder ("H"); empty for a switch
+  std::string help;
+};
+
+class CommandLine {
+ public:
+  CommandLine(std::string tool, std::string synopsis, std::vector<Flag> flags);
+  // Parses argv; --help and --version print and return false (exit 0).
+  bool parse(int argc, char** argv);
+
+  bool has(const std::string& name) const { return values_.count(name) > 0; }
+  std::string text(const std::string& name, const std::string& fallback = "") const;
+  double number(const std::string& name, double fallback) const;  // finite, else UsageError
+  int integer(const std::string& name, int fallback) const;
+  const std::vector<std::string>& positional() const { return positional_; }
+  // The one input path: the first positional argument, "-" when none.
+  std::string input() const;
+  const std::string& tool() const { return tool_; }
+  bool quiet() const { return has("-q"); }
+
+ private:
+  std::string tool_, synopsis_;
+  std::vector<Flag> flags_;
+  std::map<std::string, std::string> values_;
+  std::vector<std::string> positional_;
+};
+
+// Flags most tools take (DESIGN.md "Common flags").
+std::vector<Flag> common_flags();
+
+// Runs a tool's body and maps exceptions onto exit codes with one line on stderr.
+int run(const std::string& tool, const std::function<int()>& body);
+
+}  // namespace lq::cli

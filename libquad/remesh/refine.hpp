@@ -1,0 +1,19 @@
+// Uniform refinement by edge splits: the density control used while the
+// continuous remesher is not in front of pairing, and a local operation it reuses.
+#pragma once
+
+#include "core/model.hpp"
+
+namespace lq {
+
+struct RefineOptions {
+  double max_edge_length = 0;  // split every edge longer than this (0: nothing to do)
+  int max_passes = 64;         // each pass at least halves the longest edge: a bound, not a tuning knob
+};
+
+// Splits edges longer than max_edge_length at their midpoints, longest first,
+// on every sheet of a non-manifold curve, until none is left. Returns the
+// number of vertices added.
+int refine_uniformly(Model& model, const RefineOptions& options);
+
+}  // namespace lq
