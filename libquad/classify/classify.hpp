@@ -9,6 +9,10 @@ struct ClassifyOptions {
   double angle = 40.0;  // feature dihedral threshold, degrees (between face normals)
   double corner_angle = 60.0;  // a curve vertex where the curve turns by more than this is a corner
   bool use_input_surfaces = true;  // keep input surface ids (tags, groups, colors) when present
+  // With input surfaces, also mark dihedral features inside a tagged surface.
+  // Off by default: CAD tags already give the curves, and a fillet or a
+  // coarsely meshed cylinder would otherwise get spurious curves.
+  bool detect_angle_features_in_tagged_surfaces = false;
 };
 
 struct ClassifyReport {
@@ -16,12 +20,16 @@ struct ClassifyReport {
   int nonmanifold_edges = 0;  // model edges with 3+ faces (counted once)
   int boundary_loops = 0;     // open boundary cycles
   int feature_edges = 0;      // model edges on curves (counted once)
+  int loops = 0;              // closed curves without any corner
+  bool input_surfaces = false;  // surface ids came from the input tags
 };
 
 // Sets f:surface (0..n-1), e:curve (curve id or kNone), v:corner, num_surfaces,
 // and model.curves. Feature edges: surface boundaries, dihedral angle above
 // options.angle, open boundary edges, non-manifold edges, and edges already
-// marked with e:curve != kNone (user curves, MSH lines).
+// marked with e:curve != kNone (user curves, MSH lines). Edges where sheets
+// meet (several mesh edges for one model edge) are always feature edges, so
+// that every sheet boundary is a curve. See docs/algorithms/classify.md.
 ClassifyReport classify(Model& model, const ClassifyOptions& options = {});
 
 }  // namespace lq
