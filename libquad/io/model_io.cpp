@@ -2,7 +2,6 @@
 
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 
 #include "core/error.hpp"
 
@@ -15,22 +14,6 @@ std::vector<std::string> read_lines(const std::string& path) {
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   return lines;
-}
-
-void write_lines_atomically(const std::string& path, const std::vector<std::string>& lines) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary);
-    for (const std::string& line : lines) out << line << '\n';
-    if (!out) {
-      std::remove(temporary.c_str());
-      throw InputError(path + ": cannot write the sidecar file");
-    }
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw InputError(path + ": cannot write the sidecar file");
-  }
 }
 
 // The soup to write: mesh, records, and the curves as line elements (MSH).
@@ -63,6 +46,22 @@ ModelT<Mesh> model_from_soup(const MeshSoup& soup, const std::vector<std::string
 
 }  // namespace
 
+void write_text_file(const std::string& path, const std::string& text) {
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary);
+    out << text;
+    if (!out) {
+      std::remove(temporary.c_str());
+      throw InputError(path + ": cannot write the file");
+    }
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    std::remove(temporary.c_str());
+    throw InputError(path + ": cannot write the file");
+  }
+}
+
 std::string sidecar_path(const std::string& mesh_path) {
   const std::size_t slash = mesh_path.find_last_of('/');
   const std::size_t dot = mesh_path.find_last_of('.');
@@ -90,9 +89,10 @@ void write_model(const std::string& path, const ModelT<Mesh>& model, const Write
     write_mesh(path, soup, options);  // records travel inside the OBJ stream
     return;
   }
-  const std::vector<std::string> records = std::move(soup.sidecar);
+  std::string records;
+  for (const std::string& line : soup.sidecar) records += line + '\n';
   soup.sidecar.clear();
-  write_lines_atomically(sidecar_path(path), records);
+  write_text_file(sidecar_path(path), records);
   write_mesh(path, soup, options);
 }
 

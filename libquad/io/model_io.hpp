@@ -32,6 +32,9 @@ void write_model(const std::string& path, const ModelT<Mesh>& model, const Write
 template <class Mesh>
 ModelT<Mesh> handoff(const ModelT<Mesh>& model);
 
+// Writes text to a temporary file beside path, then renames it into place.
+void write_text_file(const std::string& path, const std::string& text);
+
 // The path of the sidecar file that belongs to a mesh path: "a/b.obj" -> "a/b.lq".
 std::string sidecar_path(const std::string& mesh_path);
 

@@ -5,6 +5,7 @@
 #include <new>
 
 #include "core/error.hpp"
+#include "io/model_io.hpp"
 
 namespace lq::cli {
 
@@ -84,6 +85,28 @@ std::vector<Flag> common_flags() {
       {"-v", "", "verbose: stage timings on stderr"},
   };
 }
+
+template <class Mesh>
+ModelT<Mesh> read_input(const CommandLine& cmd, const std::string& path) {
+  ModelReadOptions options;
+  options.build.weld_tolerance = cmd.number("--weld-tol", 0);
+  BuildReport report;
+  ModelT<Mesh> model = read_model<Mesh>(path, options, &report);
+  if (!cmd.quiet())
+    for (const std::string& warning : report.warnings())
+      std::cerr << cmd.tool() << ": " << (path == "-" ? "stdin" : path) << ": " << warning << "\n";
+  return model;
+}
+
+template <class Mesh>
+void write_output(const CommandLine& cmd, const ModelT<Mesh>& model) {
+  write_model(cmd.text("-o", "-"), model);
+}
+
+template Model read_input(const CommandLine&, const std::string&);
+template QuadModel read_input(const CommandLine&, const std::string&);
+template void write_output(const CommandLine&, const Model&);
+template void write_output(const CommandLine&, const QuadModel&);
 
 int run(const std::string& tool, const std::function<int()>& body) {
   try {

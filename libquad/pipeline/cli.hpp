@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "core/model.hpp"
+
 namespace lq::cli {
 
 constexpr int kExitOk = 0, kExitUsage = 2, kExitInput = 3, kExitMeshing = 4;
@@ -48,6 +50,15 @@ class CommandLine {
 
 // Flags most tools take (DESIGN.md "Common flags").
 std::vector<Flag> common_flags();
+
+// Reads the tool's input model ("-" = stdin) with the --weld-tol flag and
+// prints the repairs on stderr unless -q.
+template <class Mesh>
+ModelT<Mesh> read_input(const CommandLine& cmd, const std::string& path);
+
+// Writes the tool's output model to -o (default "-": OBJ on stdout).
+template <class Mesh>
+void write_output(const CommandLine& cmd, const ModelT<Mesh>& model);
 
 // Runs a tool's body and maps exceptions onto exit codes with one line on stderr.
 int run(const std::string& tool, const std::function<int()>& body);

@@ -1,0 +1,147 @@
+#include "pipeline/pipeline.hpp"
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "remesh/refine.hpp"
+
+namespace lq {
+namespace {
+
+class Stopwatch {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double seconds = std::chrono::duration<double>(now - start_).count();
+    start_ = now;
+    return seconds;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+double bbox_diagonal(const TriMesh& mesh) {
+  Vec3 lo(HUGE_VAL, HUGE_VAL, HUGE_VAL), hi(-HUGE_VAL, -HUGE_VAL, -HUGE_VAL);
+  for (auto v : mesh.vertices()) {
+    lo.minimize(mesh.point(v));
+    hi.maximize(mesh.point(v));
+  }
+  return (hi - lo).norm();
+}
+
+double surface_area(const TriMesh& mesh) {
+  double area = 0;
+  for (auto f : mesh.faces()) area += mesh.calc_face_area(f);
+  return area;
+}
+
+}  // namespace
+
+double SizeRequest::resolve(const Model& model) const {
+  if (size < 0 || size_rel < 0 || quads < 0) throw InputError("the requested size must be positive");
+  if (size > 0) return size;
+  if (size_rel > 0) return size_rel * bbox_diagonal(model.mesh);
+  if (quads > 0) return std::sqrt(surface_area(model.mesh) / quads);
+  return 0;
+}
+
+ClassifyReport classify_stage(Model& model, const ClassifyOptions& options) {
+  ClassifyReport report = classify(model, options);
+  model.classified = true;
+  return report;
+}
+
+QuadModel pair_stage(Model& model, const SizeRequest& size, const PairOptions& options, PairReport* report) {
+  if (!model.classified) classify_stage(model, ClassifyOptions{});
+  // Pairing turns two triangles into a quad whose edges are triangle edges:
+  // edges up to 4h/3 give quads of edge length about h.
+  RefineOptions refine;
+  refine.max_edge_length = size.resolve(model) * 4.0 / 3.0;
+  refine_uniformly(model, refine);
+  return pair_triangles(model, options, report);
+}
+
+Model reference_surface(const QuadModel& quads) {
+  QuadModel compacted = quads;
+  compact(compacted);
+  MeshSoup polygons = model_to_soup(compacted);
+  MeshSoup triangles;
+  triangles.points = polygons.points;
+  triangles.surface_names = polygons.surface_names;
+  for (std::size_t f = 0; f < polygons.num_faces(); ++f) {
+    const int* v = polygons.face(f);
+    const std::size_t n = polygons.face_size(f);
+    const int surface = polygons.face_surface.empty() ? -1 : polygons.face_surface[f];
+    // Quads along the shorter diagonal, larger polygons as fans.
+    std::size_t first = 0;
+    if (n == 4 && (polygons.points[v[1]] - polygons.points[v[3]]).sqrnorm() <
+                      (polygons.points[v[0]] - polygons.points[v[2]]).sqrnorm())
+      first = 1;
+    for (std::size_t i = 1; i + 1 < n; ++i)
+      triangles.add_face({v[first], v[(first + i) % n], v[(first + i + 1) % n]}, surface);
+  }
+  BuildReport build;
+  Model reference = build_model<TriMesh>(triangles, BuildOptions{}, &build);
+  apply_sidecar(sidecar_of(compacted), build.point_model, reference, "reference");
+  return reference;
+}
+
+QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats) {
+  Stopwatch watch;
+  stats.input_vertices = model.num_model_vertices;
+  stats.input_triangles = static_cast<int>(model.mesh.n_faces());
+  stats.classification = classify_stage(model, options.classify);
+  stats.time.push_back({"classify", watch.lap()});
+
+  model = handoff(model);
+  PairReport pair;
+  QuadModel quads = pair_stage(model, options.size, options.pair, &pair);
+  stats.steiner_points = pair.steiner_points + pair.curve_steiner_points;
+  stats.time.push_back({"quad", watch.lap()});
+
+  quads = handoff(quads);
+  const Model reference = reference_surface(quads);
+  smooth_quads(quads, reference, options.smooth);
+  compact(quads);
+  stats.time.push_back({"optimize", watch.lap()});
+
+  stats.output_vertices = quads.num_model_vertices;
+  for (auto f : quads.mesh.faces()) (f.valence() == 4 ? stats.quads : stats.non_quads)++;
+  return quads;
+}
+
+double peak_rss_mb() {
+  struct rusage usage {};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;  // Linux reports KiB
+}
+
+std::string stats_json(const Stats& s) {
+  std::ostringstream out;
+  const ClassifyReport& c = s.classification;
+  out << "{\n  \"input\": {\"vertices\": " << s.input_vertices << ", \"triangles\": " << s.input_triangles
+      << ", \"surfaces\": " << c.surfaces << ", \"curves\": " << c.curves << ", \"corners\": " << c.corners
+      << ", \"nonmanifold_edges\": " << c.nonmanifold_edges << ", \"boundary_loops\": " << c.boundary_loops
+      << "},\n  \"output\": {\"vertices\": " << s.output_vertices << ", \"quads\": " << s.quads
+      << ", \"non_quads\": " << s.non_quads << ", \"steiner_points\": " << s.steiner_points << "},\n";
+  if (s.has_quality) out << "  \"quality\": {" << quality_json_fields(s.quality) << "},\n";
+  // Every stage key is present; stages this build does not run count 0 s.
+  out << "  \"time_s\": {";
+  double total = 0;
+  for (const char* stage : {"read", "classify", "field", "points", "remesh", "quad", "optimize", "write"}) {
+    double seconds = 0;
+    for (const auto& [name, t] : s.time)
+      if (name == stage) seconds += t;
+    out << "\"" << stage << "\": " << seconds << ", ";
+    total += seconds;
+  }
+  out << "\"total\": " << total << "},\n  \"peak_rss_mb\": " << s.peak_rss_mb << "\n}\n";
+  return out.str();
+}
+
+}  // namespace lq

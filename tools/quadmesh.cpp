@@ -1,0 +1,55 @@
+// quadmesh IN -o OUT: the whole pipeline in one process.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "pipeline/cli.hpp"
+#include "pipeline/pipeline.hpp"
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  return lq::cli::run("quadmesh", [&] {
+    std::vector<lq::cli::Flag> flags = lq::cli::common_flags();
+    flags.push_back({"--size", "H", "target edge length"});
+    flags.push_back({"--size-rel", "R", "target edge length as a fraction of the bounding-box diagonal"});
+    flags.push_back({"--quads", "N", "aim at about N quads"});
+    flags.push_back({"--seed", "S", "seed of the random labels (default 1)"});
+    flags.push_back({"--iterations", "N", "smoothing passes (default 1)"});
+    lq::cli::CommandLine cmd("quadmesh", "IN -o OUT [options]", flags);
+    if (!cmd.parse(argc, argv)) return 0;
+    if (cmd.positional().empty()) throw lq::cli::UsageError("no input file (see --help)");
+
+    lq::PipelineOptions options;
+    options.classify.angle = cmd.number("--angle", options.classify.angle);
+    options.size = {cmd.number("--size", 0), cmd.number("--size-rel", 0), cmd.integer("--quads", 0)};
+    options.pair.seed = static_cast<unsigned>(cmd.integer("--seed", static_cast<int>(options.pair.seed)));
+    options.smooth.iterations = cmd.integer("--iterations", options.smooth.iterations);
+
+    lq::Stats stats;
+    auto start = std::chrono::steady_clock::now();
+    lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());
+    stats.time.push_back({"read", seconds_since(start)});
+    const bool measure = cmd.has("--stats") || cmd.has("-v");
+    const lq::Model input = measure ? model : lq::Model{};
+
+    const lq::QuadModel quads = lq::run_pipeline(std::move(model), options, stats);
+    start = std::chrono::steady_clock::now();
+    lq::cli::write_output(cmd, quads);
+    stats.time.push_back({"write", seconds_since(start)});
+    stats.peak_rss_mb = lq::peak_rss_mb();
+
+    if (measure) {
+      stats.quality = lq::measure_quality(quads, input);
+      stats.has_quality = true;
+      const std::string json = lq::stats_json(stats);
+      if (cmd.has("--stats")) lq::write_text_file(cmd.text("--stats"), json);
+      if (cmd.has("-v")) std::cerr << json;
+    }
+    return 0;
+  });
+}
