@@ -95,6 +95,7 @@ QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats
   Stopwatch watch;
   stats.input_vertices = model.num_model_vertices;
   stats.input_triangles = static_cast<int>(model.mesh.n_faces());
+  stats.bbox_diagonal = bbox_diagonal(model.mesh);
   stats.classification = classify_stage(model, options.classify);
   stats.time.push_back({"classify", watch.lap()});
 
@@ -127,7 +128,7 @@ std::string stats_json(const Stats& s) {
   out << "{\n  \"input\": {\"vertices\": " << s.input_vertices << ", \"triangles\": " << s.input_triangles
       << ", \"surfaces\": " << c.surfaces << ", \"curves\": " << c.curves << ", \"corners\": " << c.corners
       << ", \"nonmanifold_edges\": " << c.nonmanifold_edges << ", \"boundary_loops\": " << c.boundary_loops
-      << "},\n  \"output\": {\"vertices\": " << s.output_vertices << ", \"quads\": " << s.quads
+      << ", \"bbox_diagonal\": " << s.bbox_diagonal << "},\n  \"output\": {\"vertices\": " << s.output_vertices << ", \"quads\": " << s.quads
       << ", \"non_quads\": " << s.non_quads << ", \"steiner_points\": " << s.steiner_points << "},\n";
   if (s.has_quality) out << "  \"quality\": {" << quality_json_fields(s.quality) << "},\n";
   // Every stage key is present; stages this build does not run count 0 s.

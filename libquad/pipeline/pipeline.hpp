@@ -38,6 +38,7 @@ using StageTimes = std::vector<std::pair<std::string, double>>;
 struct Stats {
   // Input T0 as classified.
   int input_vertices = 0, input_triangles = 0;
+  double bbox_diagonal = 0;
   ClassifyReport classification;
   // Output.
   int output_vertices = 0, quads = 0, non_quads = 0, steiner_points = 0;
