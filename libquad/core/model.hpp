@@ -40,6 +40,9 @@ class ModelT {
   bool classified = false;                 // surfaces, curves and corners are final
   std::vector<std::string> surface_names;  // optional, index = surface id
   std::vector<Curve> curves;               // derived from e:curve by update_curves()
+  // Sidecar records of the field and point stages, by file vertex number: they
+  // ride along unchanged, and a stage that renumbers vertices clears them.
+  std::vector<std::string> stage_records;
 
   ModelT() {
     mesh.add_property(f_surface, "f:surface");

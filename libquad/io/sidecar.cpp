@@ -26,6 +26,12 @@ int to_int(const std::string& word, const std::string& where) {
 
 }  // namespace
 
+bool is_stage_record(const std::string& keyword) {
+  for (const char* k : {"cross", "size", "singularity", "point", "parent"})
+    if (keyword == k) return true;
+  return false;
+}
+
 Sidecar parse_sidecar(const std::vector<std::string>& lines, const std::string& name) {
   Sidecar sidecar;
   for (std::size_t n = 0; n < lines.size(); ++n) {
@@ -66,6 +72,8 @@ Sidecar parse_sidecar(const std::vector<std::string>& lines, const std::string& 
         if (c != '0' && c != '1' && c != '-') throw InputError(where + ": labels must be 0, 1 or -");
         sidecar.labels.push_back(c == '-' ? -1 : c - '0');
       }
+    } else if (is_stage_record(record)) {
+      sidecar.stage_records.push_back(lines[n]);
     } else if (record != "lq-sidecar") {
       throw InputError(where + ": unknown record '" + record + "'");
     }
@@ -92,6 +100,7 @@ std::vector<std::string> format_sidecar(const Sidecar& sidecar) {
     for (int l : sidecar.labels) line += l < 0 ? '-' : static_cast<char>('0' + l);
     lines.push_back(std::move(line));
   }
+  lines.insert(lines.end(), sidecar.stage_records.begin(), sidecar.stage_records.end());
   return lines;
 }
 
@@ -102,6 +111,7 @@ Sidecar sidecar_of(const ModelT<Mesh>& model) {
   sidecar.num_surfaces = model.num_surfaces;
   sidecar.surface_names = model.surface_names;
   sidecar.curves = model.curves;
+  sidecar.stage_records = model.stage_records;
   std::vector<int> labels(model.num_model_vertices, ModelT<Mesh>::kNone);
   bool any_label = false;
   for (auto v : model.mesh.vertices()) {
@@ -164,6 +174,7 @@ void apply_sidecar(const Sidecar& sidecar, const std::vector<int>& point_model, 
   }
   update_curves(model);
   model.classified = sidecar.classified;
+  model.stage_records = sidecar.stage_records;
 }
 
 template Sidecar sidecar_of(const Model&);

@@ -17,7 +17,13 @@ struct Sidecar {
   std::vector<Curve> curves;               // "curve ID V0 V1 ... Vk"
   std::vector<int> corners;                // "corner ID V" (index = corner id)
   std::vector<int> labels;                 // "labels 01-1...": one char per vertex, or empty
+  // Records of the field and point stages ("cross", "size", "singularity",
+  // "point", "parent"), kept verbatim in order: their stages parse them.
+  std::vector<std::string> stage_records;
 };
+
+// Whether a record keyword belongs to stage_records.
+bool is_stage_record(const std::string& keyword);
 
 // Throws InputError("<name>: line N: <cause>") for a record it cannot read.
 Sidecar parse_sidecar(const std::vector<std::string>& lines, const std::string& name);

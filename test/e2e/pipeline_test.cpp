@@ -1,0 +1,204 @@
+// End-to-end: the whole pipeline on our models and the dev models, checked
+// against the project's quality bars (DESIGN.md), and the tools as users run them.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <dirent.h>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <sys/stat.h>
+
+#include "core/shapes.hpp"
+#include "pipeline/pipeline.hpp"
+
+using namespace lq;
+
+namespace {
+
+// Number of sheets (mesh edge copies) of every model edge of every curve.
+template <class Mesh>
+std::map<int, std::set<int>> sheets_per_curve(const ModelT<Mesh>& model) {
+  std::map<std::pair<int, int>, int> copies;
+  std::map<std::pair<int, int>, int> curve_of;
+  for (auto e : model.mesh.edges()) {
+    if (e.deleted() || !model.is_curve(e)) continue;
+    int a = model.model_vertex(e.v0()), b = model.model_vertex(e.v1());
+    if (a > b) std::swap(a, b);
+    ++copies[{a, b}];
+    curve_of[{a, b}] = model.curve(e);
+  }
+  std::map<int, std::set<int>> out;
+  for (const auto& [edge, n] : copies) out[curve_of[edge]].insert(n);
+  return out;
+}
+
+struct Meshed {
+  Model input;
+  QuadModel quads;
+  Stats stats;
+};
+
+Meshed mesh_file(const std::string& path, double size_rel) {
+  Meshed m;
+  m.input = read_model<TriMesh>(path);
+  PipelineOptions options;
+  options.size.size_rel = size_rel;
+  m.quads = run_pipeline(m.input, options, m.stats);
+  classify_stage(m.input, options.classify);
+  return m;
+}
+
+// The quality bars every model is held to (DESIGN.md, "Quality bars").
+void check_bars(const Meshed& m, const std::string& name) {
+  INFO(name);
+  const QualityReport q = measure_quality(m.quads, m.input);
+  CHECK(q.all_quad());
+  CHECK(q.non_quads == 0);
+  CHECK(q.inverted == 0);
+  CHECK(q.sj_min > 0);
+  CHECK(q.hausdorff_rel < 0.005);
+
+  // Topology of every surface: Euler characteristic and boundary loops.
+  const auto before = surface_topology(m.input);
+  const auto after = surface_topology(m.quads);
+  REQUIRE(before.size() == after.size());
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    INFO("surface " << before[i].surface);
+    CHECK(after[i].surface == before[i].surface);
+    CHECK(after[i].euler() == before[i].euler());
+    CHECK(after[i].boundary_loops == before[i].boundary_loops);
+  }
+
+  // Every curve kept, with its corners, and as many sheets along it as before.
+  REQUIRE(m.quads.curves.size() == m.input.curves.size());
+  std::map<int, Vec3> corners_before, corners_after;
+  for (auto v : m.input.mesh.vertices())
+    if (m.input.is_corner(v)) corners_before[m.input.corner(v)] = m.input.mesh.point(v);
+  for (auto v : m.quads.mesh.vertices())
+    if (m.quads.is_corner(v)) corners_after[m.quads.corner(v)] = m.quads.mesh.point(v);
+  CHECK(corners_after.size() == corners_before.size());
+  for (const auto& [id, p] : corners_before) {
+    REQUIRE(corners_after.count(id));
+    CHECK((corners_after[id] - p).norm() == 0);
+  }
+  const auto sheets_before = sheets_per_curve(m.input);
+  const auto sheets_after = sheets_per_curve(m.quads);
+  for (const auto& [curve, counts] : sheets_before) {
+    INFO("curve " << curve);
+    REQUIRE(sheets_after.count(curve));
+    CHECK(sheets_after.at(curve) == counts);
+  }
+}
+
+std::vector<std::string> models_in(const std::string& folder) {
+  std::vector<std::string> files;
+  if (DIR* dir = opendir(folder.c_str())) {
+    while (dirent* entry = readdir(dir)) {
+      const std::string name = entry->d_name;
+      for (const char* ext : {".stl", ".obj", ".msh", ".off", ".ply"})
+        if (name.size() > 4 && name.compare(name.size() - 4, 4, ext) == 0) files.push_back(folder + "/" + name);
+    }
+    closedir(dir);
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int shell(const std::string& command) {
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string temp_dir() {
+  char pattern[] = "/tmp/lq-e2e-XXXXXX";
+  return mkdtemp(pattern);
+}
+
+bool exists(const std::string& path) {
+  struct stat st;
+  return stat(path.c_str(), &st) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("bundled models mesh to valid all-quad meshes", "[e2e]") {
+  for (const std::string& path : models_in(LQ_SOURCE_DIR "/models")) check_bars(mesh_file(path, 0.02), path);
+}
+
+TEST_CASE("dev models mesh to valid all-quad meshes", "[e2e][dev]") {
+  const auto files = models_in(LQ_DEV_MODELS);
+  if (files.empty()) {
+    WARN("dev models absent: skipped");
+    return;
+  }
+  for (const std::string& path : files) {
+    // Defective files either mesh with the same guarantees or are refused as invalid input.
+    try {
+      check_bars(mesh_file(path, 0.01), path);
+    } catch (const InputError& e) {
+      INFO(path << ": " << e.what());
+      CHECK(path.find("/bad_") != std::string::npos);
+    }
+  }
+}
+
+TEST_CASE("piped stages give the mesh of quadmesh", "[e2e][pipe]") {
+  const std::string dir = temp_dir();
+  const std::string bin = LQ_BIN_DIR;
+  const std::string model = LQ_SOURCE_DIR "/models/two_blocks.msh";
+  REQUIRE(shell(bin + "/quadmesh " + model + " -o " + dir + "/one.obj -q") == 0);
+  REQUIRE(shell(bin + "/quad-classify " + model + " -q | " + bin + "/quad-pair -q | " + bin +
+                "/quad-smooth -q > " + dir + "/piped.obj") == 0);
+  // The single-process output has its records beside it (one.lq); the pipe's are inline.
+  const QuadModel one = read_model<PolyMesh>(dir + "/one.obj");
+  const QuadModel piped = read_model<PolyMesh>(dir + "/piped.obj");
+  REQUIRE(one.mesh.n_vertices() == piped.mesh.n_vertices());
+  REQUIRE(one.mesh.n_faces() == piped.mesh.n_faces());
+  for (auto v : one.mesh.vertices()) CHECK(one.mesh.point(v) == piped.mesh.point(VertexHandle(v.idx())));
+  std::vector<int> a, b;
+  for (auto f : one.mesh.faces())
+    for (auto v : f.vertices()) a.push_back(one.model_vertex(v));
+  for (auto f : piped.mesh.faces())
+    for (auto v : f.vertices()) b.push_back(piped.model_vertex(v));
+  CHECK(a == b);
+}
+
+TEST_CASE("bad input: exit 3, one line, no output left behind", "[e2e][bad]") {
+  const std::string dir = temp_dir();
+  const std::string bin = LQ_BIN_DIR;
+  const std::map<std::string, std::string> files = {
+      {"empty.stl", ""},
+      {"garbage.obj", "this is not a mesh\n"},
+      {"nan.obj", "v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n"},
+      {"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"},
+      {"truncated.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n"},
+      {"flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n"},
+      {"unknown.xyz", "1 2 3\n"},
+  };
+  for (const auto& [name, content] : files) {
+    INFO(name);
+    std::ofstream(dir + "/" + name) << content;
+    const std::string out = dir + "/" + name + ".out.obj";
+    const int code = shell(bin + "/quadmesh " + dir + "/" + name + " -o " + out + " 2> " + dir + "/err.txt");
+    CHECK(code == 3);
+    const std::string err = slurp(dir + "/err.txt");
+    CHECK(std::count(err.begin(), err.end(), '\n') == 1);
+    CHECK(err.find(name) != std::string::npos);
+    CHECK_FALSE(exists(out));
+  }
+  CHECK(shell(bin + "/quadmesh " + dir + "/missing.stl -o " + dir + "/x.obj 2>/dev/null") == 3);
+  CHECK(shell(bin + "/quadmesh --no-such-flag 2>/dev/null") == 2);
+  CHECK(shell(bin + "/quadmesh 2>/dev/null") == 2);
+}
