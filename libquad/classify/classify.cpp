@@ -230,9 +230,11 @@ ClassifyReport classify(Model& model, const ClassifyOptions& options) {
 
   // Features that do not depend on the surfaces: user lines, open boundaries,
   // seams where sheets meet (which includes every non-manifold edge).
-  std::vector<char> feature(edges.size(), 0);
+  std::vector<int> input_curve(edges.size(), kNone);
   for (auto e : mesh.edges())
-    if (!e.deleted() && model.is_curve(e)) feature[edges.of_mesh_edge[e.idx()]] = 1;
+    if (!e.deleted() && model.is_curve(e)) input_curve[edges.of_mesh_edge[e.idx()]] = model.curve(e);
+  std::vector<char> feature(edges.size(), 0);
+  for (int e = 0; e < edges.size(); ++e) feature[e] = input_curve[e] != kNone;
   for (int e = 0; e < edges.size(); ++e) {
     if (edges.is_open_boundary(e) || edges.is_seam(e)) feature[e] = 1;
     report.nonmanifold_edges += edges.is_nonmanifold(e);
@@ -258,10 +260,13 @@ ClassifyReport classify(Model& model, const ClassifyOptions& options) {
   for (int e = 0; e < edges.size(); ++e)
     if (surfaces_of.size(e) > 1) feature[e] = 1;
 
-  // Corners: feature degree other than 2, a change of the surfaces a curve
-  // separates, a sharp turn, and points where sheets touch without a curve.
+  // Corners: input corners, feature degree other than 2, a change of the
+  // surfaces a curve separates or of the input curve id, a sharp turn, and
+  // points where sheets touch without a curve.
   const Rows incident = incident_edges(num_vertices, edges, feature);
   std::vector<char> corner(num_vertices, 0);
+  for (auto v : mesh.vertices())
+    if (!v.deleted() && model.is_corner(v)) corner[model.model_vertex(v)] = 1;
   const double cos_corner = std::cos(options.corner_angle * M_PI / 180.0);
   for (int v = 0; v < num_vertices; ++v) {
     const int degree = incident.size(v);
@@ -271,7 +276,7 @@ ClassifyReport classify(Model& model, const ClassifyOptions& options) {
       continue;
     }
     const int e0 = incident(v, 0), e1 = incident(v, 1);
-    if (!same_row(surfaces_of, e0, e1)) {
+    if (!same_row(surfaces_of, e0, e1) || input_curve[e0] != input_curve[e1]) {
       corner[v] = 1;
       continue;
     }
@@ -323,6 +328,7 @@ ClassifyReport classify(Model& model, const ClassifyOptions& options) {
     if (corner[v]) model.set_corner(copy[v], num_corners++);
   model.num_surfaces = num_surfaces;
   model.surface_names = std::move(names);
+  model.classified = true;
   update_curves(model);
 
   report.surfaces = num_surfaces;

@@ -29,7 +29,10 @@ struct ClassifyReport {
 // options.angle, open boundary edges, non-manifold edges, and edges already
 // marked with e:curve != kNone (user curves, MSH lines). Edges where sheets
 // meet (several mesh edges for one model edge) are always feature edges, so
-// that every sheet boundary is a curve. See docs/algorithms/classify.md.
+// that every sheet boundary is a curve. Input curves and corners are kept:
+// a curve also ends where the input curve id changes, so classifying a
+// classified model again changes nothing. Sets model.classified.
+// See docs/algorithms/classify.md.
 ClassifyReport classify(Model& model, const ClassifyOptions& options = {});
 
 }  // namespace lq

@@ -223,6 +223,27 @@ TEST_CASE("a user curve loop splits a sphere without corners", "[classify]") {
   CHECK(model.curves[0].num_edges() == 16);
 }
 
+TEST_CASE("user curves end where their input id changes; input corners stay", "[classify]") {
+  Model model = build(shapes::sphere(1.0, 4));
+  // The equator as two user curves: id 1 where both ends have y >= 0, id 0 elsewhere.
+  for (auto e : model.mesh.edges()) {
+    const Vec3 &a = model.mesh.point(e.v0()), &b = model.mesh.point(e.v1());
+    if (a[2] == 0 && b[2] == 0) model.mesh.property(model.e_curve, e) = (a[1] >= 0 && b[1] >= 0) ? 1 : 0;
+  }
+  // A user corner off every curve: the north pole.
+  for (auto v : model.mesh.vertices())
+    if (model.mesh.point(v)[2] == 1.0) model.set_corner(v, 0);
+  const ClassifyReport r = classify(model);
+  CHECK(r.surfaces == 2);
+  CHECK(r.curves == 2);  // the two halves meet at (+-1, 0, 0), smoothly, between the same surfaces
+  CHECK(r.loops == 0);
+  CHECK(r.corners == 3);
+  const std::vector<int> counts = curve_edge_counts(model);
+  REQUIRE(counts.size() == 2);
+  CHECK(counts[0] == 8);  // the equator's 16 edges split at its two y = 0 vertices
+  CHECK(counts[1] == 8);
+}
+
 TEST_CASE("flat patches: corners where the boundary turns", "[classify]") {
   SECTION("single triangle") {
     MeshSoup soup;
