@@ -202,11 +202,11 @@ std::pair<int, int> monochromatic_around(const Model& model, VertexHandle v) {
 
 // Section 5.1: flip a label when that strictly lowers the number of
 // monochromatic triangles around the vertex, sweep until nothing flips.
-void smooth_labels(Model& model, const std::vector<VertexHandle>& free, int max_sweeps, PairReport& report) {
+void smooth_labels(Model& model, const std::vector<VertexHandle>& smoothable, int max_sweeps, PairReport& report) {
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
     ++report.smoothing_sweeps;
     int flips = 0;
-    for (VertexHandle v : free) {
+    for (VertexHandle v : smoothable) {
       const auto [now, flipped] = monochromatic_around(model, v);
       if (flipped < now) {
         model.set_label(v, 1 - model.label(v));
@@ -321,20 +321,20 @@ QuadModel pair_triangles(Model& model, const PairOptions& options, PairReport* r
   // Interior vertices: given labels stay, the others are drawn at random.
   const CurveGraph even_graph = curve_graph(model);
   std::mt19937 rng(options.seed);
-  std::vector<VertexHandle> free;
+  std::vector<VertexHandle> smoothable;
   for (VertexHandle v : model_vertex_copies(model)) {
     if (!v.is_valid() || !even_graph.incident[model.model_vertex(v)].empty()) continue;
     if (model.label(v) == kNone) {
       model.set_label(v, static_cast<int>(rng() & 1u));
       ++report.random_labels;
-      free.push_back(v);
+      smoothable.push_back(v);
     } else if (options.smooth_given_labels) {
-      free.push_back(v);
+      smoothable.push_back(v);
     }
   }
 
   report.monochromatic_before = count_monochromatic(model);
-  smooth_labels(model, free, options.max_smoothing_sweeps, report);
+  smooth_labels(model, smoothable, options.max_smoothing_sweeps, report);
   report.monochromatic_after_smoothing = count_monochromatic(model);
 
   split_monochromatic(model, report);
