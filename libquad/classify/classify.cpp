@@ -41,21 +41,24 @@ ModelEdges model_edges(const Model& model) {
   ModelEdges edges;
   edges.of_mesh_edge.assign(mesh.n_edges(), kNone);
   std::unordered_map<std::uint64_t, int> id_of_pair;
-  id_of_pair.reserve(mesh.n_edges());
   for (auto e : mesh.edges()) {
     if (e.deleted()) continue;
     int a = model.model_vertex(e.v0()), b = model.model_vertex(e.v1());
     if (a > b) std::swap(a, b);
     if (a < 0 || b >= model.num_model_vertices)
       throw MeshingError("classify: model vertex id out of range on edge " + std::to_string(e.idx()));
-    const std::uint64_t key = (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
-    const auto [it, added] = id_of_pair.emplace(key, edges.size());
-    if (added) {
+    // Two vertices without copies share at most this one mesh edge: only
+    // edges at copied vertices need the lookup by model vertex pair.
+    int id = edges.size();
+    if (model.has_copies(e.v0()) || model.has_copies(e.v1())) {
+      const std::uint64_t key = (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
+      id = id_of_pair.emplace(key, id).first->second;
+    }
+    if (id == edges.size()) {
       edges.ends.push_back({a, b});
       edges.num_faces.push_back(0);
       edges.num_copies.push_back(0);
     }
-    const int id = it->second;
     edges.of_mesh_edge[e.idx()] = id;
     edges.num_faces[id] += !e.h0().is_boundary() + !e.h1().is_boundary();
     ++edges.num_copies[id];
@@ -109,19 +112,25 @@ Rows incident_edges(int num_vertices, const ModelEdges& edges, const std::vector
 
 int other_end(const ModelEdges& edges, int e, int v) { return edges.ends[e][0] == v ? edges.ends[e][1] : edges.ends[e][0]; }
 
-Vec3 face_normal(const TriMesh& mesh, FaceHandle f) {
-  const HalfedgeHandle h = mesh.halfedge_handle(f);
-  const Vec3& a = mesh.point(mesh.from_vertex_handle(h));
-  const Vec3& b = mesh.point(mesh.to_vertex_handle(h));
-  const Vec3& c = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)));
-  return (b - a) % (c - a);
+// Per face: its normal scaled by twice its area (zero when degenerate).
+std::vector<Vec3> face_normals(const TriMesh& mesh) {
+  std::vector<Vec3> normals(mesh.n_faces(), Vec3(0, 0, 0));
+  for (auto f : mesh.faces()) {
+    if (f.deleted()) continue;
+    const HalfedgeHandle h = mesh.halfedge_handle(f);
+    const Vec3& a = mesh.point(mesh.from_vertex_handle(h));
+    const Vec3& b = mesh.point(mesh.to_vertex_handle(h));
+    const Vec3& c = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)));
+    normals[f.idx()] = (b - a) % (c - a);
+  }
+  return normals;
 }
 
 // True when the angle between the normals of the two faces of an interior
 // mesh edge exceeds the threshold; degenerate faces never make a feature.
-bool is_sharp(const TriMesh& mesh, EdgeHandle e, double cos_threshold) {
-  const Vec3 n0 = face_normal(mesh, mesh.face_handle(mesh.halfedge_handle(e, 0)));
-  const Vec3 n1 = face_normal(mesh, mesh.face_handle(mesh.halfedge_handle(e, 1)));
+bool is_sharp(const TriMesh& mesh, const std::vector<Vec3>& normals, EdgeHandle e, double cos_threshold) {
+  const Vec3& n0 = normals[mesh.face_handle(mesh.halfedge_handle(e, 0)).idx()];
+  const Vec3& n1 = normals[mesh.face_handle(mesh.halfedge_handle(e, 1)).idx()];
   const double scale = n0.norm() * n1.norm();
   return scale > 0 && (n0 | n1) < cos_threshold * scale;
 }
@@ -247,8 +256,9 @@ ClassifyReport classify(Model& model, const ClassifyOptions& options) {
       options.use_input_surfaces && input_surfaces(model, face_surface, names, num_surfaces);
   if (!report.input_surfaces || options.detect_angle_features_in_tagged_surfaces) {
     const double cos_angle = std::cos(options.angle * M_PI / 180.0);
+    const std::vector<Vec3> normals = face_normals(mesh);
     for (auto e : mesh.edges())
-      if (!e.deleted() && !mesh.is_boundary(e) && is_sharp(mesh, e, cos_angle))
+      if (!e.deleted() && !mesh.is_boundary(e) && is_sharp(mesh, normals, e, cos_angle))
         feature[edges.of_mesh_edge[e.idx()]] = 1;
   }
   if (!report.input_surfaces) {
