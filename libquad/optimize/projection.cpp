@@ -1,0 +1,74 @@
+#include "optimize/projection.hpp"
+
+#include <vector>
+
+#include "core/error.hpp"
+#include "quality/triangle_tree.hpp"
+
+namespace lq {
+
+// One closest-point tree per surface and per curve. A curve's feature edges go
+// into a TriangleTree as degenerate triangles (a, b, b), whose closest point is
+// the closest point on the segment; their "face" id is the t0 edge index.
+struct T0Projector::Trees {
+  std::map<int, TriangleTree> surfaces;
+  std::map<int, TriangleTree> curves;
+};
+
+T0Projector::T0Projector(const Model& t0) : t0_(t0), trees_(std::make_unique<Trees>()) {
+  const TriMesh& mesh = t0.mesh;
+  std::map<int, std::vector<TriangleTree::Triangle>> surface_triangles, curve_segments;
+  for (auto f : mesh.faces()) {
+    if (f.deleted()) continue;
+    auto h = mesh.halfedge_handle(f);
+    surface_triangles[t0.surface(f)].push_back(
+        {mesh.point(mesh.from_vertex_handle(h)), mesh.point(mesh.to_vertex_handle(h)),
+         mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h))), f.idx()});
+  }
+  for (auto e : mesh.edges()) {
+    if (e.deleted() || !t0.is_curve(e)) continue;
+    const Vec3 a = mesh.point(e.v0()), b = mesh.point(e.v1());
+    curve_segments[t0.curve(e)].push_back({a, b, b, e.idx()});
+  }
+  if (surface_triangles.empty()) throw InputError("smooth: the reference surface T0 has no triangle");
+  for (auto& [id, triangles] : surface_triangles) trees_->surfaces.emplace(id, TriangleTree(std::move(triangles)));
+  for (auto& [id, segments] : curve_segments) trees_->curves.emplace(id, TriangleTree(std::move(segments)));
+}
+
+T0Projector::~T0Projector() = default;
+
+bool T0Projector::has_surface(int surface) const { return trees_->surfaces.count(surface) > 0; }
+bool T0Projector::has_curve(int curve) const { return trees_->curves.count(curve) > 0; }
+
+Vec3 T0Projector::triangle_normal(int triangle) const {
+  const TriMesh& mesh = t0_.mesh;
+  auto h = mesh.halfedge_handle(FaceHandle(triangle));
+  const Vec3 a = mesh.point(mesh.from_vertex_handle(h));
+  const Vec3 b = mesh.point(mesh.to_vertex_handle(h));
+  const Vec3 c = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)));
+  return OpenMesh::cross(b - a, c - a).normalize_cond();
+}
+
+namespace {
+
+// A hint the tree does not hold (another surface's triangle) just falls back
+// to the tree's own nearest-box search.
+Vec3 closest(const std::map<int, TriangleTree>& trees, int id, const char* what, const Vec3& p, int& hint) {
+  auto it = trees.find(id);
+  if (it == trees.end()) throw InputError(std::string("smooth: ") + what + " " + std::to_string(id) + " has no counterpart in T0");
+  const TriangleTree::Result r = it->second.closest(p, FaceHandle(hint));
+  hint = r.face.idx();
+  return r.point;
+}
+
+}  // namespace
+
+Vec3 T0Projector::onto_surface(const Vec3& p, int surface, int& hint) const {
+  return closest(trees_->surfaces, surface, "surface", p, hint);
+}
+
+Vec3 T0Projector::onto_curve(const Vec3& p, int curve, int& hint) const {
+  return closest(trees_->curves, curve, "curve", p, hint);
+}
+
+}  // namespace lq

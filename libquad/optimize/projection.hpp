@@ -1,0 +1,41 @@
+// Closest-point projection onto the reference triangulation T0, restricted to
+// one surface (its triangles) or one curve (the chain of its feature edges),
+// so that a projected vertex never jumps across a curve onto another surface.
+// Internal to the optimize stage.
+#pragma once
+
+#include <map>
+#include <memory>
+
+#include "core/model.hpp"
+
+namespace lq {
+
+class T0Projector {
+ public:
+  // Builds one closest-point tree (quality/triangle_tree.hpp) per surface id
+  // and per curve id of t0, once.
+  explicit T0Projector(const Model& t0);
+  ~T0Projector();
+  T0Projector(const T0Projector&) = delete;
+  T0Projector& operator=(const T0Projector&) = delete;
+
+  bool has_surface(int surface) const;
+  bool has_curve(int curve) const;
+
+  // Closest point of p on the triangles of `surface`. `hint` is a triangle
+  // (t0 face index) near p, or -1; it is updated to the triangle found, so the
+  // next query of a vertex that moved a little is a small local box search.
+  Vec3 onto_surface(const Vec3& p, int surface, int& hint) const;
+  // Closest point of p on the feature edges of `curve`; `hint` is a t0 edge index.
+  Vec3 onto_curve(const Vec3& p, int curve, int& hint) const;
+  // Unit normal of a t0 triangle, in t0's orientation.
+  Vec3 triangle_normal(int triangle) const;
+
+ private:
+  struct Trees;
+  const Model& t0_;
+  std::unique_ptr<Trees> trees_;
+};
+
+}  // namespace lq

@@ -1,0 +1,565 @@
+#include "optimize/smooth.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "core/error.hpp"
+#include "optimize/projection.hpp"
+
+namespace lq {
+namespace {
+
+constexpr int kNone = QuadModel::kNone;
+using Quad = std::array<VertexHandle, 4>;
+
+// Verdict's quad scaled Jacobian (quality/quality.hpp), but with the principal
+// normal turned to agree with `reference`: a quad folded over the surface has
+// all its corners negative instead of looking valid. -1 when degenerate.
+double oriented_scaled_jacobian(const std::array<Vec3, 4>& p, const Vec3& reference) {
+  Vec3 n = OpenMesh::cross((p[1] - p[0]) + (p[2] - p[3]), (p[2] - p[1]) + (p[3] - p[0]));
+  const double len = n.norm();
+  if (!(len > 0)) return -1;
+  n /= len;
+  if (OpenMesh::dot(n, reference) < 0) n = -n;
+  double sj = std::numeric_limits<double>::max();
+  for (int k = 0; k < 4; ++k) {
+    const Vec3 next = p[(k + 1) % 4] - p[k], prev = p[(k + 3) % 4] - p[k];
+    const double lengths = next.norm() * prev.norm();
+    if (!(lengths > 0)) return -1;
+    sj = std::min(sj, OpenMesh::dot(OpenMesh::cross(next, prev), n) / lengths);
+  }
+  return sj;
+}
+
+// How a vertex may move.
+enum class Freedom { Fixed, Curve, Surface };
+
+struct Mobility {
+  Freedom freedom = Freedom::Fixed;
+  int id = kNone;  // curve id (Curve) or surface id (Surface)
+};
+
+class Smoother {
+ public:
+  Smoother(QuadModel& quads, const Model& t0, const SmoothOptions& options, SmoothReport& report)
+      : quads_(quads), mesh_(quads.mesh), projector_(t0), options_(options), report_(report) {
+    for (auto f : mesh_.faces())
+      if (mesh_.valence(f) != 4)
+        throw InputError("smooth: face " + std::to_string(f.idx()) + " has " +
+                         std::to_string(mesh_.valence(f)) + " sides; the input must be all-quad");
+    if (mesh_.n_faces() == 0) throw InputError("smooth: the quad mesh has no face");
+    orient_surfaces();
+  }
+
+  double global_min_sj() {
+    double sj = std::numeric_limits<double>::max();
+    for (auto f : mesh_.faces()) sj = std::min(sj, face_sj(f));
+    return sj;
+  }
+  int count_inverted() {
+    int n = 0;
+    for (auto f : mesh_.faces()) n += face_sj(f) <= 0;
+    return n;
+  }
+  bool topology_changed() const { return topology_changed_; }
+
+  void laplacian_pass();
+  void merge_doublets();
+  void fix_flat_quads();
+  void untangle();
+
+  // Positions and projection hints, to revert a whole pass.
+  struct Snapshot {
+    std::vector<Vec3> points;
+    std::vector<int> hints;
+  };
+  Snapshot snapshot() const {
+    Snapshot s{std::vector<Vec3>(mesh_.n_vertices()), hints_};
+    for (auto v : mesh_.vertices()) s.points[v.idx()] = mesh_.point(v);
+    return s;
+  }
+  void restore(const Snapshot& s) {
+    for (auto v : mesh_.vertices()) mesh_.set_point(v, s.points[v.idx()]);
+    hints_ = s.hints;
+    update_reference_normals();
+  }
+  void update_reference_normals() {
+    for (auto f : mesh_.faces()) set_reference_normal(f);
+  }
+
+ private:
+  Quad quad(FaceHandle f) const {
+    Quad q;
+    int i = 0;
+    for (auto v : mesh_.fv_range(f)) q[i++] = v;
+    return q;
+  }
+  double face_sj(FaceHandle f) {
+    const Quad q = quad(f);
+    return oriented_scaled_jacobian({mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3])},
+                                    reference_[f.idx()]);
+  }
+  Vec3 principal_normal(FaceHandle f) const {
+    const Quad q = quad(f);
+    const Vec3 p[4] = {mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3])};
+    return OpenMesh::cross((p[1] - p[0]) + (p[2] - p[3]), (p[2] - p[1]) + (p[3] - p[0]));
+  }
+  Vec3 centroid(FaceHandle f) const {
+    Vec3 c(0, 0, 0);
+    for (auto v : mesh_.fv_range(f)) c += mesh_.point(v);
+    return c / 4;
+  }
+  int& hint(VertexHandle v) {
+    if (v.idx() >= static_cast<int>(hints_.size())) hints_.resize(mesh_.n_vertices(), -1);
+    return hints_[v.idx()];
+  }
+
+  // The reference orientation of a face: the normal of the T0 triangle nearest
+  // its centroid, turned by its surface's orientation (zero when its surface
+  // is not in T0: then sj is measured against the quad's own normal).
+  void set_reference_normal(FaceHandle f) {
+    if (f.idx() >= static_cast<int>(reference_.size())) {
+      reference_.resize(mesh_.n_faces(), Vec3(0, 0, 0));
+      face_hints_.resize(mesh_.n_faces(), -1);
+    }
+    const int surface = quads_.surface(f);
+    if (!projector_.has_surface(surface)) {
+      reference_[f.idx()] = Vec3(0, 0, 0);
+      return;
+    }
+    int& h = face_hints_[f.idx()];
+    projector_.onto_surface(centroid(f), surface, h);
+    auto it = orientation_.find(surface);
+    reference_[f.idx()] = projector_.triangle_normal(h) * (it == orientation_.end() ? 1.0 : it->second);
+  }
+  // T0 and the quads may be wound oppositely: each surface takes the majority
+  // orientation of its quads against T0.
+  void orient_surfaces() {
+    update_reference_normals();
+    std::map<int, int> votes;
+    for (auto f : mesh_.faces())
+      votes[quads_.surface(f)] += OpenMesh::dot(principal_normal(f), reference_[f.idx()]) >= 0 ? 1 : -1;
+    for (const auto& [surface, vote] : votes) orientation_[surface] = vote >= 0 ? 1.0 : -1.0;
+    update_reference_normals();
+  }
+
+  Mobility mobility(VertexHandle v) const;
+  std::vector<FaceHandle> faces_around(VertexHandle v) const {
+    std::vector<FaceHandle> faces;
+    quads_.for_each_copy(v, [&](VertexHandle c) {
+      for (auto f : mesh_.vf_range(c)) faces.push_back(f);
+    });
+    return faces;
+  }
+  double local_min_sj(const std::vector<FaceHandle>& faces) {
+    double sj = std::numeric_limits<double>::max();
+    for (FaceHandle f : faces) sj = std::min(sj, face_sj(f));
+    return sj;
+  }
+  std::vector<VertexHandle> curve_neighbours(VertexHandle v, int curve) const;
+  bool laplacian_target(VertexHandle v, const Mobility& m, Vec3& target) const;
+  Vec3 project(VertexHandle v, const Mobility& m, const Vec3& p) {
+    return m.freedom == Freedom::Curve ? projector_.onto_curve(p, m.id, hint(v))
+                                       : projector_.onto_surface(p, m.id, hint(v));
+  }
+  // Moves v (all copies) to the projection of p if the sj rule allows it.
+  bool try_move(VertexHandle v, const Mobility& m, const Vec3& p, const std::vector<FaceHandle>& faces,
+                double before);
+  bool optimize_vertex(VertexHandle v);
+
+  std::vector<FaceHandle> replace_faces(const std::vector<FaceHandle>& old_faces, const std::vector<Quad>& new_quads,
+                                        int surface);
+  std::vector<FaceHandle> add_quads(const std::vector<Quad>& quads, const std::vector<int>& surfaces,
+                                    const std::map<std::pair<int, int>, int>& curve_of);
+  // An edge by its two vertex indices, smaller first.
+  std::pair<int, int> edge_key(HalfedgeHandle h) const {
+    const int a = mesh_.from_vertex_handle(h).idx(), b = mesh_.to_vertex_handle(h).idx();
+    return {std::min(a, b), std::max(a, b)};
+  }
+  bool splits_fan(HalfedgeHandle h) const {
+    return mesh_.is_boundary(mesh_.edge_handle(h)) || quads_.is_curve(mesh_.edge_handle(h));
+  }
+  bool try_hexagon_fix(VertexHandle v, HalfedgeHandle shared);
+
+  QuadModel& quads_;
+  PolyMesh& mesh_;
+  const T0Projector projector_;
+  const SmoothOptions& options_;
+  SmoothReport& report_;
+  std::vector<int> hints_;        // per quad vertex: t0 triangle (surface) or t0 edge (curve)
+  std::vector<Vec3> reference_;   // per face: unit reference normal, or zero
+  std::vector<int> face_hints_;   // per face: t0 triangle nearest its centroid
+  std::map<int, double> orientation_;  // per surface: +1 or -1
+  bool topology_changed_ = false;
+};
+
+// Corners never move; a curve vertex slides on its one curve; a vertex on two
+// curves, on an unmarked open boundary, on copies without a curve (a
+// non-manifold point), or whose curve or surface T0 lacks, stays put.
+Mobility Smoother::mobility(VertexHandle v) const {
+  if (quads_.is_corner(v)) return {};
+  std::set<int> curves;
+  bool unmarked_boundary = false, has_face = false;
+  quads_.for_each_copy(v, [&](VertexHandle c) {
+    for (auto h : mesh_.voh_range(c)) {
+      const EdgeHandle e = mesh_.edge_handle(h);
+      if (quads_.is_curve(e)) curves.insert(quads_.curve(e));
+      else if (mesh_.is_boundary(e)) unmarked_boundary = true;
+    }
+    if (mesh_.vf_range(c).begin() != mesh_.vf_range(c).end()) has_face = true;
+  });
+  if (!has_face || unmarked_boundary || curves.size() > 1) return {};
+  if (curves.size() == 1) {
+    const int curve = *curves.begin();
+    if (!projector_.has_curve(curve)) return {};
+    return {Freedom::Curve, curve};
+  }
+  if (quads_.has_copies(v)) return {};
+  const int surface = quads_.surface(*mesh_.vf_range(v).begin());
+  if (!projector_.has_surface(surface)) return {};
+  return {Freedom::Surface, surface};
+}
+
+// The neighbours of v along `curve`, one per model vertex, over all sheets.
+std::vector<VertexHandle> Smoother::curve_neighbours(VertexHandle v, int curve) const {
+  std::vector<VertexHandle> result;
+  std::set<int> seen;
+  quads_.for_each_copy(v, [&](VertexHandle c) {
+    for (auto h : mesh_.voh_range(c))
+      if (quads_.curve(mesh_.edge_handle(h)) == curve &&
+          seen.insert(quads_.model_vertex(mesh_.to_vertex_handle(h))).second)
+        result.push_back(mesh_.to_vertex_handle(h));
+  });
+  return result;
+}
+
+// The centre of the opposite-label neighbours (paper 5.2): in a bipartite quad
+// mesh these are the quad-edge neighbours. On a curve: its two curve neighbours.
+bool Smoother::laplacian_target(VertexHandle v, const Mobility& m, Vec3& target) const {
+  std::vector<VertexHandle> neighbours;
+  if (m.freedom == Freedom::Curve) {
+    neighbours = curve_neighbours(v, m.id);
+    if (neighbours.size() != 2) return false;  // a curve end that is not a corner
+  } else {
+    for (auto w : mesh_.vv_range(v)) neighbours.push_back(w);
+    if (neighbours.empty()) return false;
+  }
+  target = Vec3(0, 0, 0);
+  for (VertexHandle w : neighbours) target += mesh_.point(w);
+  target /= static_cast<double>(neighbours.size());
+  return true;
+}
+
+// The sj rule: no quad may end at sj <= 0, and the local minimum may only drop
+// when it stays above the floor. A tangled neighbourhood (minimum <= 0) accepts
+// any move that raises its minimum.
+bool Smoother::try_move(VertexHandle v, const Mobility& m, const Vec3& p, const std::vector<FaceHandle>& faces,
+                        double before) {
+  const Vec3 old_point = mesh_.point(v);
+  const int old_hint = hint(v);
+  quads_.set_point(v, project(v, m, p));
+  const double after = local_min_sj(faces);
+  const bool accept = before <= 0 ? after > before
+                                  : after > 0 && (after >= before || after >= options_.sj_floor);
+  if (!accept) {
+    quads_.set_point(v, old_point);
+    hint(v) = old_hint;
+  }
+  return accept;
+}
+
+void Smoother::laplacian_pass() {
+  update_reference_normals();
+  std::vector<char> done(quads_.num_model_vertices, 0);
+  for (auto v : mesh_.vertices()) {
+    char& d = done[quads_.model_vertex(v)];
+    if (d) continue;
+    d = 1;
+    const Mobility m = mobility(v);
+    Vec3 target;
+    if (m.freedom == Freedom::Fixed || !laplacian_target(v, m, target)) continue;
+    const std::vector<FaceHandle> faces = faces_around(v);
+    if (!try_move(v, m, target, faces, local_min_sj(faces))) ++report_.moves_undone;
+  }
+}
+
+// Derivative-free maximisation of the local minimum sj (compass search): steps
+// along the tangent directions (on a curve: towards its neighbours), halving
+// the step when none improves. Returns whether v moved.
+bool Smoother::optimize_vertex(VertexHandle v) {
+  const Mobility m = mobility(v);
+  if (m.freedom == Freedom::Fixed) return false;
+  const std::vector<FaceHandle> faces = faces_around(v);
+  std::vector<Vec3> directions;
+  double step = 0;
+  int edges = 0;
+  for (auto w : mesh_.vv_range(v)) step += (mesh_.point(w) - mesh_.point(v)).norm(), ++edges;
+  if (edges == 0) return false;
+  step *= 0.5 / edges;
+  if (m.freedom == Freedom::Curve) {
+    for (VertexHandle w : curve_neighbours(v, m.id))
+      directions.push_back((mesh_.point(w) - mesh_.point(v)).normalize_cond());
+  } else {
+    Vec3 n(0, 0, 0);
+    for (FaceHandle f : faces) n += reference_[f.idx()];
+    if (!(n.norm() > 0)) {
+      for (FaceHandle f : faces) n += principal_normal(f);
+    }
+    n.normalize_cond();
+    const Vec3 seed = std::abs(n[0]) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
+    const Vec3 t1 = OpenMesh::cross(n, seed).normalize_cond(), t2 = OpenMesh::cross(n, t1);
+    for (int k = 0; k < 8; ++k) directions.push_back(std::cos(k * M_PI / 4) * t1 + std::sin(k * M_PI / 4) * t2);
+  }
+  double best = local_min_sj(faces);
+  bool moved = false;
+  constexpr int kMaxSteps = 40;
+  const double min_step = step * 1e-3;
+  for (int iteration = 0; iteration < kMaxSteps && step > min_step; ++iteration) {
+    bool improved = false;
+    for (const Vec3& d : directions) {
+      const Vec3 old_point = mesh_.point(v);
+      const int old_hint = hint(v);
+      quads_.set_point(v, project(v, m, old_point + step * d));
+      const double sj = local_min_sj(faces);
+      if (sj > best + 1e-12) {
+        best = sj;
+        improved = moved = true;
+        break;
+      }
+      quads_.set_point(v, old_point);
+      hint(v) = old_hint;
+    }
+    if (!improved) step *= 0.5;
+  }
+  return moved;
+}
+
+void Smoother::untangle() {
+  update_reference_normals();
+  for (int round = 0; round < options_.untangle_rounds; ++round) {
+    std::vector<VertexHandle> vertices;
+    std::set<int> seen;
+    for (auto f : mesh_.faces())
+      if (face_sj(f) <= 0)
+        for (auto v : mesh_.fv_range(f))
+          if (seen.insert(quads_.model_vertex(v)).second) vertices.push_back(v);
+    if (vertices.empty()) return;
+    int moves = 0;
+    for (VertexHandle v : vertices) moves += optimize_vertex(v);
+    report_.vertices_untangled += moves;
+    if (moves == 0) return;
+  }
+}
+
+// New faces take their edges' curve ids from `curve_of` (keyed by vertex
+// pair), kNone for edges that were not there. Returns no face, and adds none,
+// when a quad does not fit the mesh.
+std::vector<FaceHandle> Smoother::add_quads(const std::vector<Quad>& quads, const std::vector<int>& surfaces,
+                                            const std::map<std::pair<int, int>, int>& curve_of) {
+  std::vector<FaceHandle> added;
+  for (const Quad& q : quads) {
+    const FaceHandle f = mesh_.add_face(std::vector<VertexHandle>(q.begin(), q.end()));
+    if (!f.is_valid()) {
+      for (FaceHandle g : added) mesh_.delete_face(g, false);
+      return {};
+    }
+    added.push_back(f);
+  }
+  for (std::size_t i = 0; i < added.size(); ++i) {
+    mesh_.property(quads_.f_surface, added[i]) = surfaces[i];
+    for (auto h : mesh_.fh_range(added[i])) {
+      auto it = curve_of.find(edge_key(h));
+      mesh_.property(quads_.e_curve, mesh_.edge_handle(h)) = it == curve_of.end() ? kNone : it->second;
+    }
+    set_reference_normal(added[i]);
+  }
+  return added;
+}
+
+// Replaces old_faces by new_quads (all of `surface`), keeping the curve ids of
+// the edges that survive; puts the old faces back when the new ones do not fit.
+std::vector<FaceHandle> Smoother::replace_faces(const std::vector<FaceHandle>& old_faces,
+                                                const std::vector<Quad>& new_quads, int surface) {
+  std::map<std::pair<int, int>, int> curve_of;
+  std::vector<Quad> old_quads;
+  std::vector<int> old_surfaces;
+  for (FaceHandle f : old_faces) {
+    old_quads.push_back(quad(f));
+    old_surfaces.push_back(quads_.surface(f));
+    for (auto h : mesh_.fh_range(f))
+      curve_of[edge_key(h)] = quads_.curve(mesh_.edge_handle(h));
+  }
+  for (FaceHandle f : old_faces) mesh_.delete_face(f, false);
+  std::vector<FaceHandle> added = add_quads(new_quads, std::vector<int>(new_quads.size(), surface), curve_of);
+  if (added.empty() && add_quads(old_quads, old_surfaces, curve_of).empty())
+    throw MeshingError("smooth: a local repair could not restore the faces it removed");
+  topology_changed_ = true;
+  return added;
+}
+
+// A doublet: an interior surface vertex v with two quads (v, a, x, b) and
+// (v, b, y, a). Both become the quad (a, x, b, y) and v goes.
+void Smoother::merge_doublets() {
+  const std::size_t max_sweeps = mesh_.n_vertices();
+  for (std::size_t sweep = 0; sweep < max_sweeps; ++sweep) {
+    int merged = 0;
+    for (auto v : mesh_.vertices()) {
+      if (mesh_.valence(v) != 2 || mesh_.is_boundary(v) || mobility(v).freedom != Freedom::Surface) continue;
+      const HalfedgeHandle h = mesh_.halfedge_handle(v);
+      const FaceHandle f1 = mesh_.face_handle(h), f2 = mesh_.opposite_face_handle(h);
+      if (quads_.surface(f1) != quads_.surface(f2)) continue;
+      // f1 holds h = v->a: (v, a, x, b).
+      const VertexHandle a = mesh_.to_vertex_handle(h);
+      const VertexHandle x = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h));
+      const VertexHandle b = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(mesh_.next_halfedge_handle(h)));
+      // f2 holds the opposite halfedge a->v: (a, v, b, y).
+      const VertexHandle y = mesh_.from_vertex_handle(mesh_.prev_halfedge_handle(mesh_.opposite_halfedge_handle(h)));
+      if (x == y || a == b) continue;
+      if (replace_faces({f1, f2}, {Quad{a, x, b, y}}, quads_.surface(f1)).empty()) continue;
+      mesh_.delete_vertex(v, false);
+      ++merged;
+    }
+    report_.doublets_removed += merged;
+    if (merged == 0) return;
+  }
+}
+
+// A curve vertex v whose fan between two curve (or boundary) edges is a single
+// quad Q = (a, v, b, c) nearly straight at v. Q and its neighbour N across the
+// edge `shared` (c-a or b-c) form a hexagon H0..H5, labelled so that H1-H2 is
+// a curve edge at v and v is H1 or H2. It is remeshed with two new vertices P
+// (joined to H2, H4) and R (joined to H1, H5, P) into the four quads
+//   (H1, H2, P, R), (H2, H3, H4, P), (P, H4, H5, R), (H0, H1, R, H5),
+// which gives v a second quad: the irregular vertex moves inside, to P and R
+// (valence 3). Undone unless the minimum sj of the region increases.
+bool Smoother::try_hexagon_fix(VertexHandle v, HalfedgeHandle shared) {
+  const HalfedgeHandle across = mesh_.opposite_halfedge_handle(shared);
+  if (mesh_.is_boundary(across) || quads_.is_curve(mesh_.edge_handle(shared))) return false;
+  const FaceHandle q = mesh_.face_handle(shared), n = mesh_.face_handle(across);
+  if (quads_.surface(q) != quads_.surface(n)) return false;
+  // Q from the end of `shared`, then N's two vertices off the shared edge.
+  // ring: Q's four vertices from shared's end, then N's two off the shared edge:
+  // (a, v, b, c, d, x) when shared = c->a, (c, a, v, b, y, e) when shared = b->c.
+  std::array<VertexHandle, 6> ring;
+  ring[0] = mesh_.to_vertex_handle(shared);
+  HalfedgeHandle h = shared;
+  for (int i = 1; i < 4; ++i) ring[i] = mesh_.to_vertex_handle(h = mesh_.next_halfedge_handle(h));
+  h = mesh_.next_halfedge_handle(across);
+  ring[4] = mesh_.to_vertex_handle(h);
+  ring[5] = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h));
+  if (std::set<VertexHandle>(ring.begin(), ring.end()).size() != 6) return false;
+  if (ring[1] != v && ring[2] != v) return false;
+  // H = (x, a, v, b, c, d) or (a, v, b, y, e, c): H1-H2 is a curve edge at v.
+  std::array<VertexHandle, 6> H;
+  const int offset = ring[1] == v ? 5 : 1;
+  for (int i = 0; i < 6; ++i) H[i] = ring[(i + offset) % 6];
+
+  const double before = std::min(face_sj(q), face_sj(n));
+  const int surface = quads_.surface(q);
+  const Vec3 p_point = (mesh_.point(H[1]) + mesh_.point(H[2]) + mesh_.point(H[4]) + mesh_.point(H[5])) / 4;
+  const Vec3 r_point = (mesh_.point(H[0]) + mesh_.point(H[1]) + mesh_.point(H[4]) + mesh_.point(H[5])) / 4;
+  const VertexHandle P = quads_.add_vertex(p_point), R = quads_.add_vertex(r_point);
+  // Bipartite labels: P joins H2 and H4, R joins H1 and H5.
+  if (quads_.label(H[2]) != kNone) {
+    quads_.set_label(P, 1 - quads_.label(H[2]));
+    quads_.set_label(R, quads_.label(H[2]));
+  }
+  const std::vector<FaceHandle> added =
+      replace_faces({q, n}, {Quad{H[1], H[2], P, R}, Quad{H[2], H[3], H[4], P}, Quad{P, H[4], H[5], R},
+                             Quad{H[0], H[1], R, H[5]}},
+                    surface);
+  if (added.empty()) {
+    mesh_.delete_vertex(P, false);
+    mesh_.delete_vertex(R, false);
+    return false;
+  }
+  constexpr int kRounds = 3;
+  for (int round = 0; round < kRounds; ++round) {
+    optimize_vertex(P);
+    optimize_vertex(R);
+  }
+  if (local_min_sj(added) > before) return true;
+  // No better than the flat quad: put Q and N back.
+  const Quad hexagon_q = {ring[0], ring[1], ring[2], ring[3]}, hexagon_n = {ring[3], ring[4], ring[5], ring[0]};
+  replace_faces(added, {hexagon_q, hexagon_n}, surface);
+  mesh_.delete_vertex(P, false);
+  mesh_.delete_vertex(R, false);
+  return false;
+}
+
+void Smoother::fix_flat_quads() {
+  const double cos_flat = std::cos(options_.flat_angle * M_PI / 180);
+  // out = v->b in Q and in = a->v must both bound v's fan for Q to be alone in it.
+  auto is_flat = [&](HalfedgeHandle out) {
+    if (!out.is_valid() || mesh_.is_boundary(out) || !splits_fan(out)) return false;
+    const HalfedgeHandle in = mesh_.prev_halfedge_handle(out);
+    if (!splits_fan(in)) return false;
+    const Vec3 p = mesh_.point(mesh_.from_vertex_handle(out));
+    const Vec3 to_b = mesh_.point(mesh_.to_vertex_handle(out)) - p;
+    const Vec3 to_a = mesh_.point(mesh_.from_vertex_handle(in)) - p;
+    const double lengths = to_a.norm() * to_b.norm();
+    const bool reflex = OpenMesh::dot(OpenMesh::cross(to_b, to_a), reference_[mesh_.face_handle(out).idx()]) < 0;
+    return lengths > 0 && (reflex || OpenMesh::dot(to_a, to_b) / lengths <= cos_flat);
+  };
+  const std::size_t n = mesh_.n_vertices();
+  for (std::size_t i = 0; i < n; ++i) {
+    const VertexHandle v(static_cast<int>(i));
+    if (mesh_.status(v).deleted() || quads_.is_corner(v)) continue;
+    // Candidates by their far vertex b: a failed attempt rebuilds Q, which
+    // renews v's halfedges.
+    std::vector<VertexHandle> candidates;
+    for (auto out : mesh_.voh_range(v))
+      if (is_flat(out)) candidates.push_back(mesh_.to_vertex_handle(out));
+    for (VertexHandle b : candidates) {
+      const HalfedgeHandle out = mesh_.find_halfedge(v, b);
+      if (!is_flat(out)) continue;
+      // The neighbour across c->a (before a->v) or across b->c (after v->b).
+      const HalfedgeHandle c_to_a = mesh_.prev_halfedge_handle(mesh_.prev_halfedge_handle(out));
+      if (try_hexagon_fix(v, c_to_a)) {
+        ++report_.flat_boundary_fixed;
+        continue;
+      }
+      const HalfedgeHandle b_to_c = mesh_.next_halfedge_handle(mesh_.find_halfedge(v, b));
+      if (try_hexagon_fix(v, b_to_c)) ++report_.flat_boundary_fixed;
+    }
+  }
+}
+
+}  // namespace
+
+void smooth_quads(QuadModel& quads, const Model& t0, const SmoothOptions& options, SmoothReport* report) {
+  if (options.iterations < 0) throw InputError("smooth: iterations must be >= 0");
+  SmoothReport local;
+  SmoothReport& r = report ? *report : local;
+  r = SmoothReport{};
+  Smoother smoother(quads, t0, options, r);
+  r.sj_min_before = smoother.global_min_sj();
+  if (options.cleanup) {
+    smoother.merge_doublets();
+    smoother.fix_flat_quads();
+  }
+  if (options.iterations > 0) smoother.laplacian_pass();
+  for (int pass = 1; pass < options.iterations; ++pass) {
+    const double before = smoother.global_min_sj();
+    const Smoother::Snapshot saved = smoother.snapshot();
+    smoother.laplacian_pass();
+    if (smoother.global_min_sj() < before) {
+      smoother.restore(saved);
+      ++r.passes_reverted;
+      break;  // passes are deterministic: the next one would do the same
+    }
+  }
+  if (options.cleanup) smoother.untangle();
+  smoother.update_reference_normals();
+  r.sj_min_after = smoother.global_min_sj();
+  r.inverted_after = smoother.count_inverted();
+  if (smoother.topology_changed()) compact(quads);
+}
+
+}  // namespace lq

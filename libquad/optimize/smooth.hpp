@@ -1,0 +1,40 @@
+// quad-smooth: repositioning of the all-quad mesh on the reference surface T0
+// and local cleanup (paper, sections 5.2 and 6).
+#pragma once
+
+#include "core/model.hpp"
+
+namespace lq {
+
+struct SmoothOptions {
+  int iterations = 1;         // Laplacian passes; every pass after the first is
+                              // reverted if it lowers the global minimum sj
+  bool cleanup = true;        // merge doublets, fix flat boundary quads, untangle sj <= 0
+  double sj_floor = 0.2;      // a move may lower its local minimum sj, but not below this
+  double flat_angle = 150.0;  // degrees: a lone quad at a curve vertex this open is flat
+  int untangle_rounds = 10;   // optimisation rounds over the vertices of quads with sj <= 0
+};
+
+struct SmoothReport {
+  int doublets_removed = 0;     // valence-2 interior vertices merged away
+  int flat_boundary_fixed = 0;  // lone flat quads at curve vertices split (hexagon pattern)
+  int moves_undone = 0;         // Laplacian moves rejected by the sj check
+  int passes_reverted = 0;      // further passes that lowered the minimum sj
+  int vertices_untangled = 0;   // optimisation moves accepted by the untangling step
+  int inverted_after = 0;       // quads still with sj <= 0 at the end
+  double sj_min_before = 0, sj_min_after = 0;
+};
+
+// Smooths `quads` in place. With options.cleanup, doublets are merged and flat
+// boundary quads split first; then each free vertex moves to the centre of its
+// quad-edge neighbours and is projected back onto T0 (curve vertices onto
+// their curve, corners fixed), a move being undone when it breaks the sj rule;
+// last, with cleanup, the vertices of quads with sj <= 0 are optimised
+// (maximising their local minimum sj). sj is measured against T0's
+// orientation, so a quad folded over the surface counts as inverted.
+// Quads and T0 must share surface and curve ids. Throws InputError when a quad
+// surface or curve has no counterpart in t0, or a face is not a quad.
+void smooth_quads(QuadModel& quads, const Model& t0, const SmoothOptions& options = {},
+                  SmoothReport* report = nullptr);
+
+}  // namespace lq

@@ -1,0 +1,256 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include "core/build.hpp"
+#include "core/error.hpp"
+#include "core/shapes.hpp"
+#include "optimize/smooth.hpp"
+#include "quality/quality.hpp"
+#include "quality/triangle_tree.hpp"
+
+using namespace lq;
+
+namespace {
+
+// An (nu x nv)-cell quad grid of the map (i, j) -> point(i, j); with `wrap_u`
+// column nu is column 0 (a tube).
+MeshSoup quad_grid(int nu, int nv, bool wrap_u, const std::function<Vec3(int, int)>& point) {
+  MeshSoup soup;
+  const int columns = wrap_u ? nu : nu + 1;
+  for (int j = 0; j <= nv; ++j)
+    for (int i = 0; i < columns; ++i) soup.points.push_back(point(i, j));
+  auto id = [&](int i, int j) { return j * columns + (wrap_u ? i % nu : i); };
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) soup.add_face({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+  return soup;
+}
+
+// One surface (id 0); boundary edges get the curve id curve_of(midpoint), and
+// the given points become corners.
+template <class Mesh>
+void mark(ModelT<Mesh>& model, const std::function<int(const Vec3&)>& curve_of, const std::vector<Vec3>& corners) {
+  for (auto f : model.mesh.faces()) model.mesh.property(model.f_surface, f) = 0;
+  model.num_surfaces = 1;
+  for (auto e : model.mesh.edges())
+    model.mesh.property(model.e_curve, e) =
+        model.mesh.is_boundary(e) ? curve_of((model.mesh.point(e.v0()) + model.mesh.point(e.v1())) / 2)
+                                  : ModelT<Mesh>::kNone;
+  int id = 0;
+  for (const Vec3& c : corners)
+    for (auto v : model.mesh.vertices())
+      if ((model.mesh.point(v) - c).norm() < 1e-12) model.set_corner(v, id++);
+}
+
+// Sides of a rectangle [x0, x1] x [y0, y1]: 0 bottom, 1 right, 2 top, 3 left (the rest).
+std::function<int(const Vec3&)> rectangle_sides(double x1, double y0, double y1) {
+  return [=](const Vec3& m) {
+    if (std::abs(m[1] - y0) < 1e-9) return 0;
+    if (std::abs(m[0] - x1) < 1e-9) return 1;
+    if (std::abs(m[1] - y1) < 1e-9) return 2;
+    return 3;
+  };
+}
+std::vector<Vec3> rectangle_corners(double x0, double x1, double y0, double y1) {
+  return {Vec3(x0, y0, 0), Vec3(x1, y0, 0), Vec3(x1, y1, 0), Vec3(x0, y1, 0)};
+}
+
+// T0: the rectangle as a triangulated square grid, curves and corners marked.
+Model rectangle_t0(double x0, double x1, double y0, double y1, int n) {
+  MeshSoup soup = shapes::square(n);
+  for (Vec3& p : soup.points) p = Vec3(x0 + (x1 - x0) * p[0], y0 + (y1 - y0) * p[1], 0);
+  Model t0 = build_model<TriMesh>(soup);
+  mark(t0, rectangle_sides(x1, y0, y1), rectangle_corners(x0, x1, y0, y1));
+  return t0;
+}
+
+// Deterministic jitter in [-1, 1].
+double jitter(int i, int j, int k) {
+  unsigned h = 2166136261u;
+  for (int x : {i, j, k}) h = (h ^ static_cast<unsigned>(x + 7)) * 16777619u;
+  return (h % 20001) / 10000.0 - 1.0;
+}
+
+double min_sj(const QuadModel& model) {
+  double sj = std::numeric_limits<double>::max();
+  for (auto f : model.mesh.faces()) sj = std::min(sj, scaled_jacobian(model.mesh, f));
+  return sj;
+}
+
+bool all_quad(const QuadModel& model) {
+  for (auto f : model.mesh.faces())
+    if (model.mesh.valence(f) != 4) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("a jittered planar grid smooths back to a near-regular grid", "[smooth]") {
+  const int n = 8;
+  const double h = 1.0 / n;
+  QuadModel quads = build_model<PolyMesh>(quad_grid(n, n, false, [&](int i, int j) {
+    const bool interior = i > 0 && i < n && j > 0 && j < n;
+    const double dx = interior ? 0.3 * h * jitter(i, j, 0) : 0, dy = interior ? 0.3 * h * jitter(i, j, 1) : 0;
+    return Vec3(i * h + dx, j * h + dy, 0);
+  }));
+  mark(quads, rectangle_sides(1, 0, 1), rectangle_corners(0, 1, 0, 1));
+  const Model t0 = rectangle_t0(0, 1, 0, 1, 5);
+  std::vector<Vec3> boundary_before;
+  for (auto v : quads.mesh.vertices())
+    if (quads.mesh.is_boundary(v)) boundary_before.push_back(quads.mesh.point(v));
+  const double before = min_sj(quads);
+  REQUIRE(before < 0.8);
+
+  SmoothOptions options;
+  options.iterations = 30;
+  SmoothReport report;
+  smooth_quads(quads, t0, options, &report);
+
+  CHECK(report.sj_min_before == Approx(before));
+  CHECK(min_sj(quads) > 0.9);
+  CHECK(report.sj_min_after == Approx(min_sj(quads)));
+  CHECK(report.doublets_removed == 0);
+  CHECK(report.flat_boundary_fixed == 0);
+  CHECK(quads.mesh.n_faces() == n * n);
+  std::size_t k = 0;
+  for (auto v : quads.mesh.vertices()) {
+    CHECK(std::abs(quads.mesh.point(v)[2]) < 1e-12);
+    if (quads.mesh.is_boundary(v)) CHECK((quads.mesh.point(v) - boundary_before[k++]).norm() < 1e-12);
+  }
+}
+
+TEST_CASE("a jittered grid on a cylinder stays on the cylinder T0", "[smooth]") {
+  const int around = 16, height = 6;
+  const double r = 1, length = 2;
+  Model t0 = build_model<TriMesh>(shapes::cylinder(r, length, 48, 12));
+  auto rims = [&](const Vec3& m) { return m[2] < length / 2 ? 0 : 1; };
+  mark(t0, rims, {});
+  QuadModel quads = build_model<PolyMesh>(quad_grid(around, height, true, [&](int i, int j) {
+    const bool interior = j > 0 && j < height;
+    const double t = 2 * M_PI * (i + (interior ? 0.25 * jitter(i, j, 0) : 0)) / around;
+    const double z = length * (j + (interior ? 0.25 * jitter(i, j, 1) : 0)) / height;
+    return Vec3(r * std::cos(t), r * std::sin(t), z);
+  }));
+  mark(quads, rims, {});
+  const double before = min_sj(quads);
+
+  SmoothOptions options;
+  options.iterations = 5;
+  SmoothReport report;
+  smooth_quads(quads, t0, options, &report);
+
+  CHECK(min_sj(quads) > before);
+  CHECK(min_sj(quads) > 0.9);
+  CHECK(report.inverted_after == 0);
+  const TriangleTree tree(t0.mesh);
+  const double tolerance = 1e-9 * tree.bbox_diagonal();
+  for (auto v : quads.mesh.vertices()) CHECK(tree.closest(quads.mesh.point(v)).distance < tolerance);
+}
+
+TEST_CASE("a doublet is merged into one quad", "[smooth]") {
+  // A 3 x 3 grid whose middle quad (a, x, b, y) is split into two quads
+  // (a, x, b, v) and (b, y, a, v) around a valence-2 vertex v.
+  MeshSoup soup;
+  for (int j = 0; j <= 3; ++j)
+    for (int i = 0; i <= 3; ++i) soup.points.push_back(Vec3(i / 3.0, j / 3.0, 0));
+  auto id = [](int i, int j) { return j * 4 + i; };
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i)
+      if (i != 1 || j != 1) soup.add_face({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+  soup.points.push_back(Vec3(0.5, 0.5, 0));
+  const int v = 16, a = id(1, 1), x = id(2, 1), b = id(2, 2), y = id(1, 2);
+  soup.add_face({a, x, b, v});
+  soup.add_face({b, y, a, v});
+  QuadModel quads = build_model<PolyMesh>(soup);
+  mark(quads, rectangle_sides(1, 0, 1), rectangle_corners(0, 1, 0, 1));
+  REQUIRE(quads.mesh.n_vertices() == 17);
+  REQUIRE(quads.mesh.n_faces() == 10);
+  REQUIRE(min_sj(quads) < 1e-9);  // the straight angle of the doublet at v
+
+  SmoothReport report;
+  smooth_quads(quads, rectangle_t0(0, 1, 0, 1, 3), {}, &report);
+
+  CHECK(report.doublets_removed == 1);
+  CHECK(quads.mesh.n_vertices() == 16);
+  CHECK(quads.mesh.n_faces() == 9);
+  CHECK(all_quad(quads));
+  for (auto w : quads.mesh.vertices())
+    if (!quads.mesh.is_boundary(w)) CHECK(quads.mesh.valence(w) == 4);
+  CHECK(min_sj(quads) > 0.99);
+  CHECK(quads.num_model_vertices == 16);
+}
+
+TEST_CASE("a Laplacian move that would invert a quad is undone", "[smooth]") {
+  // v's edge neighbours n0..n3 make a dart: their centre (0.05, 0) lies left
+  // of n2 = (0.2, 0), outside the kernel of v's star.
+  MeshSoup soup;
+  soup.points = {Vec3(0.5, 0, 0),                                                    // v
+                 Vec3(2, 0, 0),     Vec3(-1, 1, 0),    Vec3(0.2, 0, 0), Vec3(-1, -1, 0),  // n0..n3
+                 Vec3(1, 1.2, 0),   Vec3(-0.6, 0.2, 0), Vec3(-0.6, -0.2, 0), Vec3(1, -1.2, 0)};  // d0..d3
+  soup.add_face({0, 1, 5, 2});
+  soup.add_face({0, 2, 6, 3});
+  soup.add_face({0, 3, 7, 4});
+  soup.add_face({0, 4, 8, 1});
+  QuadModel quads = build_model<PolyMesh>(soup);
+  for (auto f : quads.mesh.faces()) quads.mesh.property(quads.f_surface, f) = 0;
+  const Model t0 = rectangle_t0(-3, 3, -3, 3, 2);
+  const double before = min_sj(quads);
+  REQUIRE(before > 0);
+  // The Laplacian target really inverts the quad (v, n1, d1, n2).
+  const Vec3 target = (soup.points[1] + soup.points[2] + soup.points[3] + soup.points[4]) / 4;
+  CHECK(scaled_jacobian(target, soup.points[2], soup.points[6], soup.points[3]) < 0);
+
+  SmoothReport report;
+  smooth_quads(quads, t0, {}, &report);
+
+  CHECK(report.moves_undone == 1);
+  CHECK(quads.mesh.point(VertexHandle(0)) == Vec3(0.5, 0, 0));
+  CHECK(min_sj(quads) == Approx(before));
+  CHECK(report.inverted_after == 0);
+}
+
+TEST_CASE("a flat quad at a boundary vertex is split so the vertex gets two quads", "[smooth]") {
+  // Bottom row x0 a v b y0 on y = 0, top row d c e on y = 1: the middle quad
+  // (a, v, b, c) has a straight angle at v.
+  MeshSoup soup;
+  soup.points = {Vec3(-2, 0, 0), Vec3(-1, 0, 0), Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0),
+                 Vec3(-2, 1, 0), Vec3(0, 1, 0),  Vec3(2, 1, 0)};
+  soup.add_face({0, 1, 6, 5});
+  soup.add_face({1, 2, 3, 6});
+  soup.add_face({3, 4, 7, 6});
+  QuadModel quads = build_model<PolyMesh>(soup);
+  mark(quads, rectangle_sides(2, 0, 1), rectangle_corners(-2, 2, 0, 1));
+  const double before = min_sj(quads);
+  REQUIRE(std::abs(before) < 1e-12);
+
+  SmoothReport report;
+  smooth_quads(quads, rectangle_t0(-2, 2, 0, 1, 4), {}, &report);
+
+  CHECK(report.flat_boundary_fixed == 1);
+  CHECK(quads.mesh.n_faces() == 5);
+  CHECK(quads.mesh.n_vertices() == 10);
+  CHECK(all_quad(quads));
+  CHECK(min_sj(quads) > 0.2);
+  CHECK(report.inverted_after == 0);
+  for (auto w : quads.mesh.vertices()) {
+    CHECK(std::abs(quads.mesh.point(w)[2]) < 1e-12);
+    // Every boundary vertex now has two quads, or is a corner or c.
+    if (quads.mesh.is_boundary(w) && !quads.is_corner(w) && quads.mesh.point(w)[1] < 0.5)
+      CHECK(quads.mesh.valence(w) == 3);
+  }
+  // The curve marks survive the remeshing: 4 bottom, 1 right, 2 top and 1 left edges.
+  int curve_edges = 0;
+  for (auto e : quads.mesh.edges()) curve_edges += quads.is_curve(e);
+  CHECK(curve_edges == 4 + 1 + 2 + 1);
+}
+
+TEST_CASE("smoothing refuses a polygon that is not a quad", "[smooth]") {
+  MeshSoup soup;
+  soup.points = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0.5, 1.5, 0), Vec3(0, 1, 0)};
+  soup.add_face({0, 1, 2, 3, 4});
+  QuadModel quads = build_model<PolyMesh>(soup);
+  CHECK_THROWS_AS(smooth_quads(quads, rectangle_t0(-1, 2, -1, 2, 2)), InputError);
+}
