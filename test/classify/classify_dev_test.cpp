@@ -160,11 +160,15 @@ TEST_CASE("dev models: manifest topology of the open and multi-volume meshes", "
     const char* name;
     int nonmanifold_edges, boundary_loops;
   };
-  // From MANIFEST.tsv notes ("N non-manifold edges", "in N loop(s)").
+  // From MANIFEST.tsv notes ("N non-manifold edges", "in N loop(s)"). The
+  // beetle's notes say 23 loops: connected pieces of its 296 open boundary
+  // edges. 10 vertices there have an odd number of open edges (boundary paths
+  // that end on non-manifold edges), so not every piece is a cycle; the
+  // independent cycles E - V + C that classify counts are 296 - V + 23 = 18.
   const Expected expected[] = {{"mv_gmsh_compsolid.msh", 30, 0}, {"mv_gmsh_t20_slices.msh", 204, 0},
                                {"open_gmsh_tank.msh", 0, 2},     {"open_gmsh_cube_filet.msh", 0, 3},
                                {"open_gmsh_aorta2.stl", 0, 5},   {"open_gmsh_terrain.stl", 0, 1},
-                               {"bad_c3d_teapot.obj", 0, 6}};
+                               {"bad_c3d_teapot.obj", 0, 6},     {"bad_c3d_beetle.obj", 47, 18}};
   for (const Expected& e : expected) {
     const std::string path = kModels + "/" + e.name;
     if (!std::ifstream(path).good()) {
