@@ -399,12 +399,23 @@ ModelT<Mesh> build_model(const MeshSoup& soup, const BuildOptions& options, Buil
     for (std::size_t i = 0; i < points.size(); ++i)
       if (model_id[target[i]] >= 0 && soup.vertex_label[i] >= 0)
         model.set_label(first_copy[model_id[target[i]]], soup.vertex_label[i]);
-  for (const auto& line : soup.lines) {
+  // Line tags, numbered 0..k-1 in increasing tag order, keep distinct input curves apart.
+  std::vector<int> tags(soup.line_tag.begin(), soup.line_tag.end());
+  std::sort(tags.begin(), tags.end());
+  tags.erase(std::unique(tags.begin(), tags.end()), tags.end());
+  for (std::size_t i = 0; i < soup.lines.size(); ++i) {
+    const auto& line = soup.lines[i];
+    if (line[0] < 0 || line[1] < 0 || line[0] >= static_cast<int>(points.size()) ||
+        line[1] >= static_cast<int>(points.size()))
+      throw InputError("line element " + std::to_string(i + 1) + " refers to a vertex out of range");
     const int a = model_id[target[line[0]]], b = model_id[target[line[1]]];
     if (a < 0 || b < 0 || a == b) continue;
+    const int tag = i < soup.line_tag.size()
+                        ? static_cast<int>(std::lower_bound(tags.begin(), tags.end(), soup.line_tag[i]) - tags.begin())
+                        : 0;
     model.for_each_copy(first_copy[a], [&](VertexHandle va) {
       for (auto h : model.mesh.voh_range(va))
-        if (model.model_vertex(h.to()) == b) model.mesh.property(model.e_curve, h.edge()) = 0;
+        if (model.model_vertex(h.to()) == b) model.mesh.property(model.e_curve, h.edge()) = tag;
     });
   }
   if (!soup.face_surface.empty()) {

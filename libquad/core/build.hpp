@@ -35,7 +35,8 @@ struct BuildReport {
 // Builds the model; throws InputError for input that cannot be meshed
 // (non-finite coordinates, indices out of range, no face left).
 // Faces keep the soup's surface ids, or kNone when the soup has none; edges
-// that are input lines (MSH curves) get e:curve 0, all others kNone.
+// that are input lines (MSH curves) get e:curve = the rank of their line tag
+// among the distinct tags (0..k-1), all others kNone.
 template <class Mesh>
 ModelT<Mesh> build_model(const MeshSoup& soup, const BuildOptions& options = {},
                          BuildReport* report = nullptr);

@@ -96,7 +96,8 @@ class ModelT {
   }
   // A new copy of the model vertex of `of`, linked into its copy list.
   VertexHandle add_copy(VertexHandle of) {
-    VertexHandle v = mesh.add_vertex(mesh.point(of));
+    const Vec3 p = mesh.point(of);  // a copy: add_vertex may reallocate the points
+    VertexHandle v = mesh.add_vertex(p);
     mesh.property(v_model, v) = model_vertex(of);
     mesh.property(v_corner, v) = corner(of);
     mesh.property(v_label, v) = label(of);
