@@ -1,0 +1,166 @@
+#include "quality/triangle_tree.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+// Boost 1.74 reaches one of its own deprecated headers from geometry.hpp.
+#define BOOST_ALLOW_DEPRECATED_HEADERS
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+
+#include "core/error.hpp"
+
+namespace lq {
+namespace {
+
+namespace bg = boost::geometry;
+namespace bgi = boost::geometry::index;
+using BoxPoint = bg::model::point<double, 3, bg::cs::cartesian>;
+using Box = bg::model::box<BoxPoint>;
+using BoxEntry = std::pair<Box, int>;  // triangle box, triangle index
+
+BoxPoint box_point(const Vec3& p) { return BoxPoint(p[0], p[1], p[2]); }
+
+Box triangle_box(const TriangleTree::Triangle& t) {
+  Vec3 lo = t.a, hi = t.a;
+  lo.minimize(t.b), lo.minimize(t.c);
+  hi.maximize(t.b), hi.maximize(t.c);
+  return Box(box_point(lo), box_point(hi));
+}
+
+Vec3 closest_point_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double len2 = ab.sqrnorm();
+  if (len2 <= 0) return a;
+  const double t = std::clamp(OpenMesh::dot(p - a, ab) / len2, 0.0, 1.0);
+  return a + t * ab;
+}
+
+}  // namespace
+
+struct TriangleTree::Index {
+  bgi::rtree<BoxEntry, bgi::rstar<16>> tree;
+};
+
+// Voronoi regions of the triangle (vertices, edges, interior) tested in turn,
+// with the dot products of p - corner against the two edges from a.
+Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a;
+  // A degenerate triangle is its longest edge: the region tests below divide by its area.
+  const double area2 = OpenMesh::cross(ab, ac).sqrnorm();
+  if (!(area2 > 1e-24 * ab.sqrnorm() * ac.sqrnorm())) {
+    const Vec3 candidates[3] = {closest_point_on_segment(p, a, b), closest_point_on_segment(p, b, c),
+                                closest_point_on_segment(p, c, a)};
+    return *std::min_element(std::begin(candidates), std::end(candidates),
+                             [&](const Vec3& x, const Vec3& y) { return (x - p).sqrnorm() < (y - p).sqrnorm(); });
+  }
+  const Vec3 ap = p - a;
+  const double d1 = OpenMesh::dot(ab, ap), d2 = OpenMesh::dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = OpenMesh::dot(ab, bp), d4 = OpenMesh::dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
+  const Vec3 cp = p - c;
+  const double d5 = OpenMesh::dot(ab, cp), d6 = OpenMesh::dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + (vb * denom) * ab + (vc * denom) * ac;
+}
+
+template <class Mesh>
+TriangleTree::TriangleTree(const Mesh& mesh) {
+  std::vector<Vec3> corners;
+  for (auto f : mesh.faces()) {
+    if (mesh.status(f).deleted()) continue;
+    corners.clear();
+    for (auto v : mesh.fv_range(f)) corners.push_back(mesh.point(v));
+    for (std::size_t i = 1; i + 1 < corners.size(); ++i)
+      triangles_.push_back({corners[0], corners[i], corners[i + 1], f.idx()});
+  }
+  build();
+}
+
+TriangleTree::TriangleTree(std::vector<Triangle> triangles) : triangles_(std::move(triangles)) { build(); }
+
+TriangleTree::~TriangleTree() = default;
+TriangleTree::TriangleTree(TriangleTree&&) noexcept = default;
+TriangleTree& TriangleTree::operator=(TriangleTree&&) noexcept = default;
+
+void TriangleTree::build() {
+  std::stable_sort(triangles_.begin(), triangles_.end(),
+                   [](const Triangle& x, const Triangle& y) { return x.face < y.face; });
+  if (!triangles_.empty() && triangles_.front().face < 0)
+    throw MeshingError("TriangleTree: triangle with a negative face id");
+  const int max_face = triangles_.empty() ? -1 : triangles_.back().face;
+  face_begin_.assign(max_face + 2, 0);
+  for (const Triangle& t : triangles_) ++face_begin_[t.face + 1];
+  for (std::size_t i = 1; i < face_begin_.size(); ++i) face_begin_[i] += face_begin_[i - 1];
+
+  std::vector<BoxEntry> entries;
+  entries.reserve(triangles_.size());
+  Vec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+  for (std::size_t i = 0; i < triangles_.size(); ++i) {
+    const Triangle& t = triangles_[i];
+    for (const Vec3& q : {t.a, t.b, t.c}) lo.minimize(q), hi.maximize(q);
+    entries.emplace_back(triangle_box(t), static_cast<int>(i));
+  }
+  diagonal_ = triangles_.empty() ? 0.0 : (hi - lo).norm();
+  index_ = std::make_unique<Index>();
+  index_->tree = decltype(index_->tree)(entries.begin(), entries.end());  // packed bulk load
+}
+
+TriangleTree::Result TriangleTree::closest_within(const Vec3& p, Result best) const {
+  // Boxes in increasing distance from p: once a box is farther than the best
+  // triangle so far, so are all the triangles left.
+  const BoxPoint q = box_point(p);
+  double best2 = best.distance * best.distance;
+  const auto& tree = index_->tree;
+  for (auto it = tree.qbegin(bgi::nearest(q, static_cast<unsigned>(tree.size()))); it != tree.qend(); ++it) {
+    if (bg::comparable_distance(q, it->first) > best2) break;
+    const Triangle& t = triangles_[it->second];
+    const Vec3 c = closest_point_on_triangle(p, t.a, t.b, t.c);
+    const double d2 = (c - p).sqrnorm();
+    if (d2 < best2) {
+      best2 = d2;
+      best.point = c;
+      best.face = FaceHandle(t.face);
+    }
+  }
+  best.distance = std::sqrt(best2);
+  return best;
+}
+
+TriangleTree::Result TriangleTree::closest(const Vec3& p) const {
+  if (triangles_.empty()) return Result{};
+  Result best;
+  best.distance = std::numeric_limits<double>::infinity();
+  return closest_within(p, best);
+}
+
+TriangleTree::Result TriangleTree::closest(const Vec3& p, FaceHandle hint) const {
+  const int id = hint.idx();
+  if (id < 0 || id + 1 >= static_cast<int>(face_begin_.size()) || face_begin_[id] == face_begin_[id + 1])
+    return closest(p);
+  Result best;
+  best.distance = std::numeric_limits<double>::infinity();
+  for (int i = face_begin_[id]; i < face_begin_[id + 1]; ++i) {
+    const Triangle& t = triangles_[i];
+    const Vec3 q = closest_point_on_triangle(p, t.a, t.b, t.c);
+    const double d = (q - p).norm();
+    if (d < best.distance) best = {q, hint, d};
+  }
+  return closest_within(p, best);
+}
+
+template TriangleTree::TriangleTree(const TriMesh&);
+template TriangleTree::TriangleTree(const PolyMesh&);
+
+}  // namespace lq
