@@ -1,0 +1,465 @@
+#include "field/cross_field.hpp"
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "core/error.hpp"
+
+namespace lq {
+namespace {
+
+using Complex = std::complex<double>;
+
+// Cotangent weights are clamped into this range: positive, so that the energy
+// stays convex and every edge couples its vertices, even on bad meshes.
+constexpr double kMinWeight = 1e-3, kMaxWeight = 1e3;
+
+struct Frame {
+  Vec3 e, b, n;  // orthonormal, right-handed: b = n x e
+};
+
+Vec3 unit_or(const Vec3& v, const Vec3& fallback) {
+  const double l = v.norm();
+  return l > 0 && std::isfinite(l) ? v / l : fallback;
+}
+
+// A unit vector perpendicular to the unit vector n.
+Vec3 any_tangent(const Vec3& n) {
+  const Vec3 axis = std::fabs(n[0]) < 0.6 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
+  return OpenMesh::cross(n, axis).normalized();
+}
+
+// The frame of the plane with normal n whose first axis is the projection of hint.
+Frame frame_of(const Vec3& n, const Vec3& hint) {
+  const Vec3 e = unit_or(hint - OpenMesh::dot(hint, n) * n, any_tangent(n));
+  return {e, OpenMesh::cross(n, e), n};
+}
+
+// x rotated by the smallest rotation that takes the unit vector a to the unit
+// vector b (Rodrigues' formula with k = a x b); for opposite a and b, x
+// projected onto the plane of b instead.
+Vec3 rotate_minimal(const Vec3& x, const Vec3& a, const Vec3& b) {
+  const double c = OpenMesh::dot(a, b);
+  if (c < -1 + 1e-9) return x - OpenMesh::dot(x, b) * b;
+  const Vec3 k = OpenMesh::cross(a, b);
+  return c * x + OpenMesh::cross(k, x) + (OpenMesh::dot(k, x) / (1 + c)) * k;
+}
+
+// The power-4 representation e^{4i psi} of direction d in a frame, psi the
+// angle of d's projection; 0 when d projects to nothing.
+Complex power4(const Vec3& d, const Frame& frame) {
+  Complex w(OpenMesh::dot(d, frame.e), OpenMesh::dot(d, frame.b));
+  const double l = std::sqrt(std::norm(w));
+  if (!(l > 0)) return 0;
+  w /= l;
+  w *= w;
+  return w * w;
+}
+
+// The square root with nonnegative real part of a unit complex number, by the
+// half-angle formulas (no trigonometry; accurate on both branches).
+Complex half_angle(const Complex& w) {
+  const double c = w.real(), s = w.imag();
+  if (c >= 0) {
+    const double ch = std::sqrt(0.5 * (1 + c));
+    return {ch, s / (2 * ch)};
+  }
+  const double sh = std::copysign(std::sqrt(0.5 * (1 - c)), s);
+  return {s / (2 * sh), sh};
+}
+
+Complex fourth_root(const Complex& unit) { return half_angle(half_angle(unit)); }
+
+struct Geometry {
+  std::vector<Vec3> face_normal;    // unit
+  std::vector<double> face_area;
+  std::vector<Vec3> vertex_normal;  // unit, area-weighted
+  std::vector<char> on_feature;     // the vertex has a curve or boundary edge
+};
+
+bool is_feature(const Model& model, EdgeHandle e) { return model.is_curve(e) || model.mesh.is_boundary(e); }
+
+Vec3 halfedge_direction(const TriMesh& mesh, HalfedgeHandle h) {
+  return unit_or(mesh.point(mesh.to_vertex_handle(h)) - mesh.point(mesh.from_vertex_handle(h)), Vec3(0, 0, 0));
+}
+
+Geometry geometry_of(const Model& model) {
+  const TriMesh& mesh = model.mesh;
+  Geometry g;
+  g.face_normal.assign(mesh.n_faces(), Vec3(0, 0, 1));
+  g.face_area.assign(mesh.n_faces(), 0.0);
+  std::vector<Vec3> weighted(mesh.n_vertices(), Vec3(0, 0, 0));
+  for (auto f : mesh.faces()) {
+    if (f.deleted()) continue;
+    auto h = f.halfedge();
+    const Vec3& p0 = mesh.point(h.from());
+    const Vec3& p1 = mesh.point(h.to());
+    const Vec3& p2 = mesh.point(h.next().to());
+    const Vec3 c = OpenMesh::cross(p1 - p0, p2 - p0);  // twice the area times the normal
+    g.face_area[f.idx()] = 0.5 * c.norm();
+    g.face_normal[f.idx()] = unit_or(c, Vec3(0, 0, 1));
+    for (auto v : f.vertices()) weighted[v.idx()] += c;
+  }
+  g.vertex_normal.resize(mesh.n_vertices());
+  for (auto v : mesh.vertices()) {
+    Vec3 fallback(0, 0, 1);
+    for (auto f : v.faces()) fallback = g.face_normal[f.idx()];
+    g.vertex_normal[v.idx()] = unit_or(weighted[v.idx()], fallback);
+  }
+  g.on_feature.assign(mesh.n_vertices(), 0);
+  for (auto e : mesh.edges())
+    if (!e.deleted() && is_feature(model, e)) g.on_feature[e.v0().idx()] = g.on_feature[e.v1().idx()] = 1;
+  return g;
+}
+
+// Rotating about the vertex h leaves, the first feature halfedge from h on
+// (h included), clockwise or counterclockwise; invalid when there is none.
+HalfedgeHandle first_feature(const Model& model, HalfedgeHandle h, bool clockwise) {
+  const TriMesh& mesh = model.mesh;
+  const std::size_t bound = mesh.valence(mesh.from_vertex_handle(h)) + 1;
+  for (std::size_t step = 0; step < bound; ++step) {
+    if (is_feature(model, mesh.edge_handle(h))) return h;
+    h = clockwise ? mesh.cw_rotated_halfedge_handle(h) : mesh.ccw_rotated_halfedge_handle(h);
+  }
+  return HalfedgeHandle();
+}
+
+// The constraint of a sector of a curve vertex (the faces between two feature
+// edges a and b): the power-4 mean of both curve directions, in the frame. For
+// a smooth curve vertex that is the mean tangent, for a right-angled corner
+// both branches; for other corners a compromise, or a's direction when the
+// mean vanishes (corners of 45 degrees).
+Complex sector_cross(const Model& model, HalfedgeHandle a, HalfedgeHandle b, const Frame& frame) {
+  const Complex ua = power4(halfedge_direction(model.mesh, a), frame);
+  if (!b.is_valid() || b == a) return ua == 0.0 ? 1.0 : ua;
+  const Complex sum = ua + power4(halfedge_direction(model.mesh, b), frame);
+  const double l = std::sqrt(std::norm(sum));
+  if (l > 1e-9) return sum / l;
+  return ua == 0.0 ? 1.0 : ua;
+}
+
+// The cross at corner `h.from()` of face `h.face()` when that vertex is on a
+// feature: exactly along the face's own feature edge when it has one there,
+// so that the field inside the face is aligned along the whole curve edge;
+// else the constraint of the sector that holds the face.
+Complex feature_corner_cross(const Model& model, HalfedgeHandle h, const Frame& frame) {
+  const TriMesh& mesh = model.mesh;
+  const HalfedgeHandle in = mesh.prev_halfedge_handle(h);
+  const HalfedgeHandle other = mesh.opposite_halfedge_handle(in);  // leaves the vertex along `in`
+  const bool out_feature = is_feature(model, mesh.edge_handle(h));
+  const bool in_feature = is_feature(model, mesh.edge_handle(in));
+  if (out_feature != in_feature) return sector_cross(model, out_feature ? h : other, HalfedgeHandle(), frame);
+  return sector_cross(model, first_feature(model, h, true), first_feature(model, other, false), frame);
+}
+
+// Direction stored at a feature vertex: the curve tangent (mean of its two
+// feature edges), or at a corner or a junction its first feature edge.
+Vec3 feature_direction(const Model& model, VertexHandle v) {
+  const TriMesh& mesh = model.mesh;
+  Vec3 first(0, 0, 0), second(0, 0, 0);
+  int count = 0;
+  for (auto h : mesh.voh_range(v)) {
+    if (!is_feature(model, mesh.edge_handle(h))) continue;
+    (count == 0 ? first : second) = halfedge_direction(mesh, h);
+    if (++count > 2) break;
+  }
+  if (count == 2 && !model.is_corner(v)) return unit_or(first - second, first);
+  return first;
+}
+
+double cotangent(const Vec3& a, const Vec3& b) {
+  const double s = OpenMesh::cross(a, b).norm();
+  const double c = OpenMesh::dot(a, b);
+  return s > 0 ? c / s : (c >= 0 ? kMaxWeight : -kMaxWeight);
+}
+
+// Clamped cotangent weight of an interior edge.
+double edge_weight(const TriMesh& mesh, EdgeHandle e) {
+  double w = 0;
+  for (int side = 0; side < 2; ++side) {
+    const HalfedgeHandle h = mesh.halfedge_handle(e, side);
+    const Vec3& pi = mesh.point(mesh.from_vertex_handle(h));
+    const Vec3& pj = mesh.point(mesh.to_vertex_handle(h));
+    const Vec3& po = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)));
+    w += 0.5 * cotangent(pi - po, pj - po);
+  }
+  return std::clamp(w, kMinWeight, kMaxWeight);
+}
+
+int find_root(std::vector<int>& parent, int x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+
+// The cross of face f at its corner v, as e^{4i psi} in the face frame.
+Complex corner_cross(const TriMesh& mesh, const CrossField& field, FaceHandle f, VertexHandle v) {
+  HalfedgeHandle h = mesh.halfedge_handle(f);
+  for (int k = 0; k < 3; ++k, h = mesh.next_halfedge_handle(h))
+    if (mesh.from_vertex_handle(h) == v) return field.face_crosses(f).u[k];
+  return 1.0;
+}
+
+// The cross of face f at corner v measured from the direction t of one of
+// the face's edges at v: the hinge between two faces keeps that angle, so
+// it compares the crosses of neighbouring faces.
+Complex cross_from_edge(const TriMesh& mesh, const CrossField& field, FaceHandle f, VertexHandle v, const Vec3& t) {
+  const CrossField::FaceCrosses& fc = field.face_crosses(f);
+  return corner_cross(mesh, field, f, v) * std::conj(power4(t, {fc.e, fc.b, fc.n}));
+}
+
+// Winding of the interpolant along the boundary of face f, in turns of
+// e^{4i psi}: the cross index times 4.
+int face_winding4(const CrossField::FaceCrosses& fc) {
+  double turn = 0;
+  for (int k = 0; k < 3; ++k) turn += std::arg(fc.u[(k + 1) % 3] * std::conj(fc.u[k]));
+  return static_cast<int>(std::lround(turn / (2 * M_PI)));
+}
+
+// The index (times 4) of a free vertex v. Each face sees v's cross in its own
+// plane; across each edge at v the two faces' views differ by a jump (measured
+// from the shared edge). Around v the jumps add up to -4 K, K the angle defect,
+// plus 2 pi per quarter turn of the cross about v: index4 = (jumps + 4 K) / 2 pi.
+int vertex_index4(const TriMesh& mesh, const CrossField& field, VertexHandle v) {
+  double jumps = 0, angles = 0;
+  for (auto h : mesh.voh_range(v)) {
+    const Vec3 t = halfedge_direction(mesh, h);
+    const Vec3 in = halfedge_direction(mesh, mesh.prev_halfedge_handle(h));  // into v inside h's face
+    angles += std::acos(std::clamp(-OpenMesh::dot(t, in), -1.0, 1.0));
+    const Complex f = cross_from_edge(mesh, field, mesh.face_handle(h), v, t);
+    const Complex g = cross_from_edge(mesh, field, mesh.opposite_face_handle(h), v, t);
+    jumps += std::arg(f * std::conj(g));  // counterclockwise about v: from g to f
+  }
+  return static_cast<int>(std::lround((jumps + 4 * (2 * M_PI - angles)) / (2 * M_PI)));
+}
+
+// A quarter turn that neither face of interior edge h winds around because
+// the two faces' views of the edge's crosses turn the opposite ways along it
+// (the zero sits on the edge): the windings of both faces along the edge, less
+// the jumps at its ends, in turns. Charging it to one face makes the indices
+// of faces and vertices add up exactly (Poincare-Hopf).
+int edge_winding4(const TriMesh& mesh, const CrossField& field, HalfedgeHandle h) {
+  const VertexHandle vi = mesh.from_vertex_handle(h), vj = mesh.to_vertex_handle(h);
+  const FaceHandle f = mesh.face_handle(h), g = mesh.opposite_face_handle(h);
+  const Vec3 t = halfedge_direction(mesh, h);
+  const Complex fi = cross_from_edge(mesh, field, f, vi, t), fj = cross_from_edge(mesh, field, f, vj, t);
+  const Complex gi = cross_from_edge(mesh, field, g, vi, t), gj = cross_from_edge(mesh, field, g, vj, t);
+  const double along = std::arg(fj * std::conj(fi)) + std::arg(gi * std::conj(gj));
+  const double ends = std::arg(fi * std::conj(gi)) + std::arg(gj * std::conj(fj));
+  return static_cast<int>(std::lround((along + ends) / (2 * M_PI)));
+}
+
+// Face, edge and vertex indices; each edge's quarter turn goes to the face
+// whose interpolant is smaller at the edge's middle (nearer its zero).
+std::vector<Singularity> find_singularities(const Model& model, const CrossField& field,
+                                            const std::vector<char>& on_feature) {
+  const TriMesh& mesh = model.mesh;
+  std::vector<int> index4(mesh.n_faces(), 0);
+  for (auto f : mesh.faces())
+    if (!f.deleted()) index4[f.idx()] = face_winding4(field.face_crosses(f));
+  for (auto e : mesh.edges()) {
+    if (e.deleted() || is_feature(model, e)) continue;
+    const HalfedgeHandle h = mesh.halfedge_handle(e, 0);
+    const int turns = edge_winding4(mesh, field, h);
+    if (turns == 0) continue;
+    const VertexHandle vi = mesh.from_vertex_handle(h), vj = mesh.to_vertex_handle(h);
+    const FaceHandle f = mesh.face_handle(h), g = mesh.opposite_face_handle(h);
+    auto middle = [&](FaceHandle x) {
+      return std::norm(corner_cross(mesh, field, x, vi) + corner_cross(mesh, field, x, vj));
+    };
+    index4[(middle(f) <= middle(g) ? f : g).idx()] -= turns;
+  }
+  std::vector<Singularity> singularities;
+  for (auto f : mesh.faces())
+    if (!f.deleted() && index4[f.idx()] != 0) singularities.push_back({f, VertexHandle(), index4[f.idx()]});
+  for (auto v : mesh.vertices()) {
+    if (v.deleted() || on_feature[v.idx()] || mesh.is_isolated(v)) continue;
+    const int i4 = vertex_index4(mesh, field, v);
+    if (i4 != 0) singularities.push_back({FaceHandle(), v, i4});
+  }
+  return singularities;
+}
+
+}  // namespace
+
+Cross CrossField::cross_at(FaceHandle f, const Vec3& bary) const {
+  const FaceCrosses& fc = faces_[f.idx()];
+  const Complex u = bary[0] * fc.u[0] + bary[1] * fc.u[1] + bary[2] * fc.u[2];
+  const double l = std::sqrt(std::norm(u));
+  Cross cross;
+  if (!(l > 1e-12 * (std::fabs(bary[0]) + std::fabs(bary[1]) + std::fabs(bary[2])))) {
+    cross.first = fc.e;  // at a zero of the interpolant every direction is as good
+    cross.second = fc.b;
+    return cross;
+  }
+  const Complex r = fourth_root(u / l);
+  cross.first = r.real() * fc.e + r.imag() * fc.b;
+  cross.second = r.real() * fc.b - r.imag() * fc.e;  // n x first
+  return cross;
+}
+
+int CrossField::index4_sum() const {
+  int sum = 0;
+  for (const Singularity& s : singularities_) sum += s.index4;
+  return sum;
+}
+
+CrossField cross_field_from_directions(const Model& model, std::vector<Vec3> directions) {
+  const TriMesh& mesh = model.mesh;
+  if (directions.size() != mesh.n_vertices())
+    throw MeshingError("cross-field: " + std::to_string(directions.size()) + " directions for " +
+                       std::to_string(mesh.n_vertices()) + " vertices");
+  const Geometry g = geometry_of(model);
+  CrossField field;
+  field.direction_ = std::move(directions);
+  field.faces_.resize(mesh.n_faces());
+  for (auto f : mesh.faces()) {
+    if (f.deleted()) continue;
+    CrossField::FaceCrosses& fc = field.faces_[f.idx()];
+    HalfedgeHandle h = mesh.halfedge_handle(f);
+    const Frame frame = frame_of(g.face_normal[f.idx()], halfedge_direction(mesh, h));
+    fc.e = frame.e, fc.b = frame.b, fc.n = frame.n;
+    for (int k = 0; k < 3; ++k, h = mesh.next_halfedge_handle(h)) {
+      const VertexHandle v = mesh.from_vertex_handle(h);
+      if (g.on_feature[v.idx()]) {
+        fc.u[k] = feature_corner_cross(model, h, frame);
+        continue;
+      }
+      const Vec3 d = rotate_minimal(field.direction_[v.idx()], g.vertex_normal[v.idx()], frame.n);
+      const Complex u = power4(d, frame);
+      fc.u[k] = u == 0.0 ? 1.0 : u;
+    }
+  }
+  field.singularities_ = find_singularities(model, field, g.on_feature);
+  return field;
+}
+
+CrossField compute_cross_field(const Model& model, const CrossFieldOptions& options) {
+  const TriMesh& mesh = model.mesh;
+  if (mesh.n_faces() == 0) throw InputError("cross-field: the model has no face");
+  const Geometry g = geometry_of(model);
+
+  // Unknowns: the free vertices (on no curve), each with its vertex frame.
+  std::vector<int> unknown(mesh.n_vertices(), -1);
+  std::vector<VertexHandle> vertex_of;
+  std::vector<Frame> frame;
+  for (auto v : mesh.vertices()) {
+    if (v.deleted() || g.on_feature[v.idx()] || mesh.is_isolated(v)) continue;
+    unknown[v.idx()] = static_cast<int>(vertex_of.size());
+    vertex_of.push_back(v);
+    frame.push_back(frame_of(g.vertex_normal[v.idx()], halfedge_direction(mesh, v.halfedge())));
+  }
+  const int n = static_cast<int>(vertex_of.size());
+
+  std::vector<Eigen::Triplet<Complex>> triplets;
+  triplets.reserve(4 * mesh.n_edges());
+  Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(n);
+  std::vector<double> diagonal(n, 0.0);
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<char> constrained(n, 0);  // per unknown, then per component root
+  for (auto e : mesh.edges()) {
+    if (e.deleted() || is_feature(model, e)) continue;
+    const HalfedgeHandle h = mesh.halfedge_handle(e, 0);
+    const VertexHandle vi = mesh.from_vertex_handle(h), vj = mesh.to_vertex_handle(h);
+    const int i = unknown[vi.idx()], j = unknown[vj.idx()];
+    if (i < 0 && j < 0) continue;
+    // The edge plane: the mean of the two face normals, first axis along the edge.
+    const Vec3 n0 = g.face_normal[mesh.face_handle(h).idx()];
+    const Vec3 n1 = g.face_normal[mesh.face_handle(mesh.opposite_halfedge_handle(h)).idx()];
+    const Vec3 ne = unit_or(n0 + n1, n0);
+    const Frame edge_frame = frame_of(ne, halfedge_direction(mesh, h));
+    // q_v: vertex v's frame axis carried into the edge plane, as e^{4i beta}.
+    auto carried = [&](int u) { return power4(rotate_minimal(frame[u].e, frame[u].n, ne), edge_frame); };
+    const double w = edge_weight(mesh, e);
+    if (i >= 0 && j >= 0) {
+      // w |q_j z_j - q_i z_i|^2: z_j ~ r z_i with r = q_i conj(q_j).
+      const Complex r = carried(i) * std::conj(carried(j));
+      diagonal[i] += w, diagonal[j] += w;
+      if (i > j)
+        triplets.emplace_back(i, j, -w * std::conj(r));
+      else
+        triplets.emplace_back(j, i, -w * r);
+      parent[find_root(parent, i)] = find_root(parent, j);
+      continue;
+    }
+    // One end on a curve: its sector constraint c, seen in the edge plane,
+    // w |q_u z_u - c|^2 goes to the right-hand side.
+    const int u = i >= 0 ? i : j;
+    const HalfedgeHandle from_fixed = i >= 0 ? mesh.opposite_halfedge_handle(h) : h;
+    const Complex c = sector_cross(model, first_feature(model, from_fixed, true),
+                                   first_feature(model, from_fixed, false), edge_frame);
+    diagonal[u] += w;
+    rhs[u] += w * std::conj(carried(u)) * c;
+    constrained[u] = 1;
+  }
+
+  // Components no curve touches have no Dirichlet value: their smallest
+  // eigenvector (A z = lambda M z) is the smoothest field. A tiny shift by the
+  // lumped mass keeps their block positive definite for the factorization.
+  std::vector<double> mass(n, 0.0);
+  for (int u = 0; u < n; ++u)
+    for (auto f : mesh.vf_range(vertex_of[u])) mass[u] += g.face_area[f.idx()] / 3;
+  std::vector<char> component_constrained(n, 0);
+  for (int u = 0; u < n; ++u)
+    if (constrained[u]) component_constrained[find_root(parent, u)] = 1;
+  const double total_diagonal = std::accumulate(diagonal.begin(), diagonal.end(), 0.0);
+  const double total_mass = std::accumulate(mass.begin(), mass.end(), 0.0);
+  const double shift = total_mass > 0 ? 1e-8 * total_diagonal / total_mass : 0.0;
+  bool any_free_component = false;
+  for (int u = 0; u < n; ++u) {
+    const bool free_component = !component_constrained[find_root(parent, u)];
+    any_free_component |= free_component;
+    triplets.emplace_back(u, u, diagonal[u] + (free_component ? shift * mass[u] : 0.0));
+  }
+
+  Eigen::VectorXcd z = Eigen::VectorXcd::Zero(n);
+  if (n > 0) {
+    Eigen::SparseMatrix<Complex> A(n, n);
+    A.setFromTriplets(triplets.begin(), triplets.end());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<Complex>, Eigen::Lower> solver(A);
+    if (solver.info() != Eigen::Success) throw MeshingError("cross-field: the factorization failed");
+    z = solver.solve(rhs);
+    if (any_free_component) {
+      std::mt19937 random(options.seed);
+      std::uniform_real_distribution<double> uniform(-1, 1);
+      Eigen::VectorXcd x = Eigen::VectorXcd::Zero(n);
+      for (int u = 0; u < n; ++u)
+        if (!component_constrained[find_root(parent, u)]) x[u] = Complex(uniform(random), uniform(random));
+      std::vector<double> norm2(n);
+      for (int iteration = 0; iteration < options.power_iterations; ++iteration) {
+        for (int u = 0; u < n; ++u) x[u] *= mass[u];
+        x = solver.solve(x);
+        std::fill(norm2.begin(), norm2.end(), 0.0);
+        for (int u = 0; u < n; ++u) norm2[find_root(parent, u)] += mass[u] * std::norm(x[u]);
+        for (int u = 0; u < n; ++u) {
+          const double s = norm2[find_root(parent, u)];
+          if (s > 0) x[u] /= std::sqrt(s);
+        }
+      }
+      for (int u = 0; u < n; ++u)
+        if (!component_constrained[find_root(parent, u)]) z[u] = x[u];
+    }
+    if (!z.allFinite()) throw MeshingError("cross-field: the solve gave non-finite values");
+  }
+
+  std::vector<Vec3> directions(mesh.n_vertices(), Vec3(1, 0, 0));
+  for (auto v : mesh.vertices()) {
+    if (v.deleted()) continue;
+    if (g.on_feature[v.idx()]) {
+      directions[v.idx()] = feature_direction(model, v);
+      continue;
+    }
+    const int u = unknown[v.idx()];
+    if (u < 0) continue;  // an isolated vertex: no tangent plane
+    const double l = std::abs(z[u]);
+    const Complex r = l > 0 ? fourth_root(z[u] / l) : Complex(1, 0);
+    directions[v.idx()] = r.real() * frame[u].e + r.imag() * frame[u].b;
+  }
+  return cross_field_from_directions(model, std::move(directions));
+}
+
+}  // namespace lq
