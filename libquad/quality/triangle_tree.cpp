@@ -8,6 +8,7 @@
 #define BOOST_ALLOW_DEPRECATED_HEADERS
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
+#include <boost/iterator/function_output_iterator.hpp>
 
 #include "core/error.hpp"
 
@@ -117,32 +118,49 @@ void TriangleTree::build() {
   index_->tree = decltype(index_->tree)(entries.begin(), entries.end());  // packed bulk load
 }
 
-TriangleTree::Result TriangleTree::closest_within(const Vec3& p, Result best) const {
-  // Boxes in increasing distance from p: once a box is farther than the best
-  // triangle so far, so are all the triangles left.
-  const BoxPoint q = box_point(p);
-  double best2 = best.distance * best.distance;
-  const auto& tree = index_->tree;
-  for (auto it = tree.qbegin(bgi::nearest(q, static_cast<unsigned>(tree.size()))); it != tree.qend(); ++it) {
-    if (bg::comparable_distance(q, it->first) > best2) break;
-    const Triangle& t = triangles_[it->second];
-    const Vec3 c = closest_point_on_triangle(p, t.a, t.b, t.c);
-    const double d2 = (c - p).sqrnorm();
-    if (d2 < best2) {
-      best2 = d2;
-      best.point = c;
-      best.face = FaceHandle(t.face);
-    }
+void TriangleTree::improve(const Vec3& p, int triangle, Result& best, double& best2) const {
+  const Triangle& t = triangles_[triangle];
+  const Vec3 c = closest_point_on_triangle(p, t.a, t.b, t.c);
+  const double d2 = (c - p).sqrnorm();
+  if (d2 < best2) {
+    best2 = d2;
+    best.point = c;
+    best.face = FaceHandle(t.face);
   }
+}
+
+TriangleTree::Result TriangleTree::closest_in_cube(const Vec3& p, Result best, double best2) const {
+  // Every triangle nearer than the bound has its box inside the cube around p.
+  const Vec3 r(std::sqrt(best2));
+  const Box cube(box_point(p - r), box_point(p + r));
+  index_->tree.query(bgi::intersects(cube), boost::make_function_output_iterator(
+                                                [&](const BoxEntry& e) { improve(p, e.second, best, best2); }));
   best.distance = std::sqrt(best2);
   return best;
 }
 
+TriangleTree::Result TriangleTree::closest_from(const Vec3& p, Result best, double best2) const {
+  // The few nearest boxes first: when the farthest of them is already beyond the
+  // best triangle, no other triangle can be nearer.
+  constexpr unsigned kNearest = 8;
+  const BoxPoint q = box_point(p);
+  double farthest_box2 = 0;
+  unsigned found = 0;
+  index_->tree.query(bgi::nearest(q, kNearest), boost::make_function_output_iterator([&](const BoxEntry& e) {
+                       ++found;
+                       farthest_box2 = std::max(farthest_box2, bg::comparable_distance(q, e.first));
+                       improve(p, e.second, best, best2);
+                     }));
+  if (found < kNearest || farthest_box2 >= best2) {
+    best.distance = std::sqrt(best2);
+    return best;
+  }
+  return closest_in_cube(p, best, best2);
+}
+
 TriangleTree::Result TriangleTree::closest(const Vec3& p) const {
   if (triangles_.empty()) return Result{};
-  Result best;
-  best.distance = std::numeric_limits<double>::infinity();
-  return closest_within(p, best);
+  return closest_from(p, Result{}, std::numeric_limits<double>::infinity());
 }
 
 TriangleTree::Result TriangleTree::closest(const Vec3& p, FaceHandle hint) const {
@@ -150,14 +168,17 @@ TriangleTree::Result TriangleTree::closest(const Vec3& p, FaceHandle hint) const
   if (id < 0 || id + 1 >= static_cast<int>(face_begin_.size()) || face_begin_[id] == face_begin_[id + 1])
     return closest(p);
   Result best;
-  best.distance = std::numeric_limits<double>::infinity();
+  double best2 = std::numeric_limits<double>::infinity();
+  Vec3 lo = triangles_[face_begin_[id]].a, hi = lo;
   for (int i = face_begin_[id]; i < face_begin_[id + 1]; ++i) {
+    improve(p, i, best, best2);
     const Triangle& t = triangles_[i];
-    const Vec3 q = closest_point_on_triangle(p, t.a, t.b, t.c);
-    const double d = (q - p).norm();
-    if (d < best.distance) best = {q, hint, d};
+    for (const Vec3& c : {t.a, t.b, t.c}) lo.minimize(c), hi.maximize(c);
   }
-  return closest_within(p, best);
+  // Near its hint face (within the face's own size) the cube of the hint's
+  // distance holds few triangles: search it directly.
+  if (best2 <= (hi - lo).sqrnorm()) return closest_in_cube(p, best, best2);
+  return closest_from(p, best, best2);
 }
 
 template TriangleTree::TriangleTree(const TriMesh&);

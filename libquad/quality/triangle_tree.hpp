@@ -2,11 +2,12 @@
 // (Hausdorff) and for projecting points back onto the input T0.
 //
 // The triangles sit in a Boost.Geometry R-tree of their bounding boxes. A query
-// visits the boxes in increasing distance from the point, tests each box's
-// triangle exactly, and stops at the first box farther than the best triangle
-// so far. A hint face only gives the search its first bound. Queries near the
-// surface touch a handful of triangles; a point far inside a closed surface
-// (equally far from much of it) touches many more.
+// tests the triangles of the 8 nearest boxes exactly; when the farthest of
+// those boxes is nearer than the best triangle, it then tests every triangle
+// whose box meets the cube of the best distance around the point (a nearer
+// triangle must be among them). A hint face near the point gives that bound
+// directly. Queries near the surface touch a handful of triangles; a point
+// deep inside a closed surface (about as far from much of it) touches many.
 #pragma once
 
 #include <memory>
@@ -52,7 +53,11 @@ class TriangleTree {
 
  private:
   void build();
-  Result closest_within(const Vec3& p, Result best) const;
+  // Lowers best (at squared distance best2) to triangle's closest point when nearer.
+  void improve(const Vec3& p, int triangle, Result& best, double& best2) const;
+  // The closest point, given a bound best2 that some triangle already meets.
+  Result closest_in_cube(const Vec3& p, Result best, double best2) const;
+  Result closest_from(const Vec3& p, Result best, double best2) const;
 
   struct Index;  // the R-tree, kept out of this header
   std::vector<Triangle> triangles_;  // sorted by face id

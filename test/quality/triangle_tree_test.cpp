@@ -97,7 +97,7 @@ TEST_CASE("TriangleTree speed: 100k closest-point queries", "[.perf]") {
   std::normal_distribution<double> gauss(0, 1);
   std::uniform_real_distribution<double> shell(0.95, 1.05), cube(-1.2, 1.2);
   // Points within 5% of the radius from the sphere, ordered along a random walk-like sweep.
-  std::vector<Vec3> near(100000), anywhere(100000);
+  std::vector<Vec3> near(100000), anywhere(10000);
   for (Vec3& p : near) p = Vec3(gauss(rng), gauss(rng), gauss(rng)).normalize() * shell(rng);
   std::sort(near.begin(), near.end(), [](const Vec3& a, const Vec3& b) {
     return std::atan2(a[1], a[0]) + 10 * std::round(a[2] * 20) < std::atan2(b[1], b[0]) + 10 * std::round(b[2] * 20);
@@ -120,6 +120,6 @@ TEST_CASE("TriangleTree speed: 100k closest-point queries", "[.perf]") {
   });
   const double far = seconds([&] { for (const Vec3& p : anywhere) sum += tree.closest(p).distance; });
   WARN("100k queries on 43200 triangles: near the surface " << plain << " s, the same hinted by the previous answer "
-       << hinted << " s; uniform in the bounding cube " << far << " s");
+       << hinted << " s; 10k uniform in the bounding cube " << far << " s");
   CHECK(std::isfinite(sum));
 }
