@@ -355,9 +355,8 @@ void write_msh(std::ostream& out, const MeshSoup& soup, bool binary) {
         for (std::size_t i = 0; i < soup.face_size(f); ++i) place(e, soup.face(f)[i]);
     for (std::size_t l : e.lines) place(e, soup.lines[l][0]), place(e, soup.lines[l][1]);
   }
-  Entity& first = entities.begin()->second;
   for (int v = 0; v < static_cast<int>(soup.points.size()); ++v)
-    if (!placed[v]) place(first, v);
+    if (!placed[v]) place(entities.begin()->second, v);  // not empty: made above when there are points
 
   std::string text = binary ? "$MeshFormat\n4.1 1 8\n" : "$MeshFormat\n4.1 0 8\n";
   Emitter emit(text, binary);

@@ -101,8 +101,11 @@ MeshSoup read_stl(std::string_view data, const std::string& name) {
     count = header_count;
     size_fits_binary = data.size() == kHeaderBytes + kTriangleBytes * static_cast<std::uint64_t>(count);
   }
+  // ASCII starts with "solid" and holds no NUL byte; a binary file whose
+  // header says "solid" but whose size is wrong is a broken binary file.
   Cursor probe(data, name);
-  const bool says_solid = starts_with(probe.token(), "solid");
+  const bool says_solid = starts_with(probe.token(), "solid") &&
+                          std::memchr(data.data(), '\0', std::min<std::size_t>(data.size(), 1024)) == nullptr;
   MeshSoup soup;
   if (size_fits_binary) {
     soup = read_binary(in, count);

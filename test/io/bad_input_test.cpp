@@ -66,6 +66,7 @@ TEST_CASE("No faces at all", "[io][bad]") {
 TEST_CASE("STL: truncated binary and broken ASCII", "[io][bad][stl]") {
   std::string binary = std::string(80, ' ') + bytes_of(std::uint32_t{2}) + std::string(50, '\0');
   check_rejected("truncated.stl", binary, "truncated");
+  check_rejected("truncated_solid.stl", "solid binary" + binary.substr(12), "truncated");
   check_rejected("huge_count.stl", std::string(80, ' ') + bytes_of(std::uint32_t{0xffffffffu}) + std::string(50, '\0'),
                  "truncated");
   check_rejected("short.stl", "abc", "not an ASCII STL");
