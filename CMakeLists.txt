@@ -23,6 +23,9 @@ add_library(lq_deps INTERFACE)
 target_include_directories(lq_deps SYSTEM INTERFACE ${OPENMESH_INCLUDE_DIRS})
 target_link_libraries(lq_deps INTERFACE OpenMeshCore Eigen3::Eigen Boost::boost)
 target_compile_definitions(lq_deps INTERFACE _USE_MATH_DEFINES)
+# GCC 12 flags OpenMesh's inlined PropertyT<Vec3d>::push_back in every file
+# that builds a mesh: a false positive in a header we do not own.
+target_compile_options(lq_deps INTERFACE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 if(LQ_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
