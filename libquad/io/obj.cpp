@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <charconv>
 #include <climits>
-#include <numeric>
 #include <unordered_map>
 
 #include "io/parse.hpp"
@@ -145,14 +144,11 @@ void write_obj(std::ostream& out, const MeshSoup& soup) {
     text += '\n';
     drain(out, text);
   }
-  // Faces grouped by surface, each group in face order.
-  std::vector<std::size_t> order(soup.num_faces());
-  std::iota(order.begin(), order.end(), 0);
-  if (!soup.face_surface.empty())
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return soup.face_surface[a] < soup.face_surface[b]; });
+  // Faces in their own order, a "g s<id>" line wherever the surface changes:
+  // a model written and read back keeps its face order (quadmesh hands stages
+  // over in memory exactly as the piped tools do through OBJ).
   int group = -1;
-  for (std::size_t f : order) {
+  for (std::size_t f = 0; f < soup.num_faces(); ++f) {
     if (!soup.face_surface.empty() && soup.face_surface[f] != group) {
       group = soup.face_surface[f];
       text += "g s";

@@ -48,6 +48,18 @@ TEST_CASE("OBJ round trip keeps points, faces, surfaces and sidecar lines", "[io
   CHECK(back.surface_names[5] == "s5");
 }
 
+TEST_CASE("OBJ keeps the face order when surfaces interleave", "[io][obj]") {
+  MeshSoup soup;
+  for (int i = 0; i < 6; ++i) soup.points.push_back(Vec3(i, i * i, 0));
+  soup.add_face({0, 1, 2}, 2);
+  soup.add_face({1, 3, 2}, 0);
+  soup.add_face({2, 3, 4}, 2);
+  soup.add_face({3, 5, 4}, 1);
+  const MeshSoup back = round_trip(soup, "interleaved.obj");
+  CHECK(same_faces(soup, back));
+  CHECK(back.face_surface == soup.face_surface);
+}
+
 TEST_CASE("OBJ without surfaces writes no groups; labels become vertex colours", "[io][obj]") {
   MeshSoup torus = shapes::torus(2, 0.5, 12, 8);
   torus.vertex_label.assign(torus.points.size(), 0);
