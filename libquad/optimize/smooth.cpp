@@ -291,7 +291,8 @@ void Smoother::laplacian_pass() {
 
 // Derivative-free maximisation of the local minimum sj (compass search): steps
 // along the tangent directions (on a curve: towards its neighbours), halving
-// the step when none improves. Returns whether v moved.
+// the step when none improves. v stays within its mean edge length of where it
+// started, so untangling cannot drag quads across the surface. Returns whether v moved.
 bool Smoother::optimize_vertex(VertexHandle v) {
   const Mobility m = mobility(v);
   if (m.freedom == Freedom::Fixed) return false;
@@ -301,7 +302,9 @@ bool Smoother::optimize_vertex(VertexHandle v) {
   int edges = 0;
   for (auto w : mesh_.vv_range(v)) step += (mesh_.point(w) - mesh_.point(v)).norm(), ++edges;
   if (edges == 0) return false;
-  step *= 0.5 / edges;
+  const double radius = step / edges;
+  step = radius / 2;
+  const Vec3 start = mesh_.point(v);
   if (m.freedom == Freedom::Curve) {
     for (VertexHandle w : curve_neighbours(v, m.id))
       directions.push_back((mesh_.point(w) - mesh_.point(v)).normalize_cond());
@@ -327,7 +330,7 @@ bool Smoother::optimize_vertex(VertexHandle v) {
       const int old_hint = hint(v);
       quads_.set_point(v, project(v, m, old_point + step * d));
       const double sj = local_min_sj(faces);
-      if (sj > best + 1e-12) {
+      if (sj > best + 1e-12 && (mesh_.point(v) - start).norm() <= radius) {
         best = sj;
         improved = moved = true;
         break;
@@ -413,7 +416,7 @@ void Smoother::merge_doublets() {
       if (mesh_.valence(v) != 2 || mesh_.is_boundary(v) || mobility(v).freedom != Freedom::Surface) continue;
       const HalfedgeHandle h = mesh_.halfedge_handle(v);
       const FaceHandle f1 = mesh_.face_handle(h), f2 = mesh_.opposite_face_handle(h);
-      if (quads_.surface(f1) != quads_.surface(f2)) continue;
+      if (f1 == f2 || quads_.surface(f1) != quads_.surface(f2)) continue;
       // f1 holds h = v->a: (v, a, x, b).
       const VertexHandle a = mesh_.to_vertex_handle(h);
       const VertexHandle x = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h));
@@ -487,7 +490,7 @@ bool Smoother::try_hexagon_fix(VertexHandle v, HalfedgeHandle shared) {
   if (local_min_sj(added) > before) return true;
   // No better than the flat quad: put Q and N back.
   const Quad hexagon_q = {ring[0], ring[1], ring[2], ring[3]}, hexagon_n = {ring[3], ring[4], ring[5], ring[0]};
-  replace_faces(added, {hexagon_q, hexagon_n}, surface);
+  if (replace_faces(added, {hexagon_q, hexagon_n}, surface).empty()) return false;  // kept, P and R in use
   mesh_.delete_vertex(P, false);
   mesh_.delete_vertex(R, false);
   return false;
