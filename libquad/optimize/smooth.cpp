@@ -127,6 +127,7 @@ class Smoother {
     if (f.idx() >= static_cast<int>(reference_.size())) {
       reference_.resize(mesh_.n_faces(), Vec3(0, 0, 0));
       face_hints_.resize(mesh_.n_faces(), -1);
+      offsets_.resize(mesh_.n_faces(), 0.0);
     }
     const int surface = quads_.surface(f);
     if (!projector_.has_surface(surface)) {
@@ -134,7 +135,8 @@ class Smoother {
       return;
     }
     int& h = face_hints_[f.idx()];
-    projector_.onto_surface(centroid(f), surface, h);
+    const Vec3 c = centroid(f);
+    offsets_[f.idx()] = (projector_.onto_surface(c, surface, h) - c).norm();
     auto it = orientation_.find(surface);
     reference_[f.idx()] = projector_.triangle_normal(h) * (it == orientation_.end() ? 1.0 : it->second);
   }
@@ -195,6 +197,7 @@ class Smoother {
   std::vector<int> hints_;        // per quad vertex: t0 triangle (surface) or t0 edge (curve)
   std::vector<Vec3> reference_;   // per face: unit reference normal, or zero
   std::vector<int> face_hints_;   // per face: t0 triangle nearest its centroid
+  std::vector<double> offsets_;   // per face: distance of its centroid to T0
   std::map<int, double> orientation_;  // per surface: +1 or -1
   bool topology_changed_ = false;
 };
@@ -464,6 +467,7 @@ bool Smoother::try_hexagon_fix(VertexHandle v, HalfedgeHandle shared) {
   for (int i = 0; i < 6; ++i) H[i] = ring[(i + offset) % 6];
 
   const double before = std::min(face_sj(q), face_sj(n));
+  const double old_offset = std::max(offsets_[q.idx()], offsets_[n.idx()]);
   const int surface = quads_.surface(q);
   const Vec3 p_point = (mesh_.point(H[1]) + mesh_.point(H[2]) + mesh_.point(H[4]) + mesh_.point(H[5])) / 4;
   const Vec3 r_point = (mesh_.point(H[0]) + mesh_.point(H[1]) + mesh_.point(H[4]) + mesh_.point(H[5])) / 4;
@@ -482,13 +486,25 @@ bool Smoother::try_hexagon_fix(VertexHandle v, HalfedgeHandle shared) {
     mesh_.delete_vertex(R, false);
     return false;
   }
+  // On T0 from the start: optimize_vertex only projects the positions it tries.
+  if (projector_.has_surface(surface)) {
+    quads_.set_point(P, projector_.onto_surface(p_point, surface, hint(P)));
+    quads_.set_point(R, projector_.onto_surface(r_point, surface, hint(R)));
+  }
   constexpr int kRounds = 3;
   for (int round = 0; round < kRounds; ++round) {
     optimize_vertex(P);
     optimize_vertex(R);
   }
-  if (local_min_sj(added) > before) return true;
-  // No better than the flat quad: put Q and N back.
+  // Kept when sj improves and the new quads stay as close to T0 as the old
+  // ones (on a long thin pair, P and R can land far away on the surface).
+  double new_offset = 0;
+  for (FaceHandle f : added) {
+    set_reference_normal(f);
+    new_offset = std::max(new_offset, offsets_[f.idx()]);
+  }
+  if (local_min_sj(added) > before && new_offset <= old_offset + 1e-12) return true;
+  // Not better than the flat quad: put Q and N back.
   const Quad hexagon_q = {ring[0], ring[1], ring[2], ring[3]}, hexagon_n = {ring[3], ring[4], ring[5], ring[0]};
   if (replace_faces(added, {hexagon_q, hexagon_n}, surface).empty()) return false;  // kept, P and R in use
   mesh_.delete_vertex(P, false);
