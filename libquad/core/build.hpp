@@ -13,7 +13,7 @@ struct BuildOptions {
   // Points closer than this are welded into one vertex; 0 welds exact duplicates only.
   double weld_tolerance = 0.0;
   // A triangle is degenerate when twice its area is below this fraction of its
-  // longest edge squared (collinear or coincident corners).
+  // longest edge squared (collinear or coincident corners); negative keeps all.
   double degenerate_ratio = 1e-12;
 };
 

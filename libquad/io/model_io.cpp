@@ -37,7 +37,12 @@ template <class Mesh>
 ModelT<Mesh> model_from_soup(const MeshSoup& soup, const std::vector<std::string>& records,
                              const BuildOptions& options, BuildReport* report, const std::string& name) {
   BuildReport local;
-  ModelT<Mesh> model = build_model<Mesh>(soup, options, &local);
+  ModelT<Mesh> model;
+  try {
+    model = build_model<Mesh>(soup, options, &local);
+  } catch (const InputError& e) {
+    throw InputError(name + ": " + e.what());  // the builder does not know the file
+  }
   // Input lines (MSH curves) only mark features; recorded curves replace them.
   if (!records.empty()) apply_sidecar(parse_sidecar(records, name), local.point_model, model, name);
   if (report) *report = std::move(local);

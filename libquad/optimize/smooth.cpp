@@ -352,7 +352,7 @@ void Smoother::untangle() {
     std::vector<VertexHandle> vertices;
     std::set<int> seen;
     for (auto f : mesh_.faces())
-      if (face_sj(f) <= 0)
+      if (face_sj(f) < options_.sj_floor)
         for (auto v : mesh_.fv_range(f))
           if (seen.insert(quads_.model_vertex(v)).second) vertices.push_back(v);
     if (vertices.empty()) return;

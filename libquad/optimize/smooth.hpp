@@ -12,7 +12,7 @@ struct SmoothOptions {
   bool cleanup = true;        // merge doublets, fix flat boundary quads, untangle sj <= 0
   double sj_floor = 0.2;      // a move may lower its local minimum sj, but not below this
   double flat_angle = 150.0;  // degrees: a lone quad at a curve vertex this open is flat
-  int untangle_rounds = 10;   // optimisation rounds over the vertices of quads with sj <= 0
+  int untangle_rounds = 10;   // optimisation rounds over the vertices of quads below sj_floor
 };
 
 struct SmoothReport {

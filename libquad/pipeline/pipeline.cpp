@@ -34,6 +34,12 @@ double bbox_diagonal(const TriMesh& mesh) {
   return (hi - lo).norm();
 }
 
+// Twice the area over the sum of squared edge lengths: 0 for a flat triangle.
+double triangle_quality(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const double edges = (b - a).sqrnorm() + (c - b).sqrnorm() + (a - c).sqrnorm();
+  return edges > 0 ? ((b - a) % (c - a)).norm() / edges : 0;
+}
+
 double surface_area(const TriMesh& mesh) {
   double area = 0;
   for (auto f : mesh.faces()) area += mesh.calc_face_area(f);
@@ -77,16 +83,26 @@ Model reference_surface(const QuadModel& quads) {
     const int* v = polygons.face(f);
     const std::size_t n = polygons.face_size(f);
     const int surface = polygons.face_surface.empty() ? -1 : polygons.face_surface[f];
-    // Quads along the shorter diagonal, larger polygons as fans.
+    // Quads along the diagonal whose worse triangle is the better one (a quad
+    // with a Steiner point on an edge has a straight corner: never cut there),
+    // larger polygons as fans.
     std::size_t first = 0;
-    if (n == 4 && (polygons.points[v[1]] - polygons.points[v[3]]).sqrnorm() <
-                      (polygons.points[v[0]] - polygons.points[v[2]]).sqrnorm())
-      first = 1;
+    if (n == 4) {
+      auto worse = [&](std::size_t k) {
+        const Vec3 &a = polygons.points[v[k]], &b = polygons.points[v[(k + 1) % 4]],
+                   &c = polygons.points[v[(k + 2) % 4]], &d = polygons.points[v[(k + 3) % 4]];
+        return std::min(triangle_quality(a, b, c), triangle_quality(a, c, d));
+      };
+      if (worse(1) > worse(0)) first = 1;
+    }
     for (std::size_t i = 1; i + 1 < n; ++i)
       triangles.add_face({v[first], v[(first + i) % n], v[(first + i + 1) % n]}, surface);
   }
+  // Keep every triangle, even a flat one: the reference is only projected onto.
+  BuildOptions keep_all;
+  keep_all.degenerate_ratio = -1;
   BuildReport build;
-  Model reference = build_model<TriMesh>(triangles, BuildOptions{}, &build);
+  Model reference = build_model<TriMesh>(triangles, keep_all, &build);
   apply_sidecar(sidecar_of(compacted), build.point_model, reference, "reference");
   return reference;
 }

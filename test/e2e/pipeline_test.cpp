@@ -13,6 +13,7 @@
 #include <string>
 #include <sys/stat.h>
 
+#include "core/error.hpp"
 #include "core/shapes.hpp"
 #include "pipeline/pipeline.hpp"
 
