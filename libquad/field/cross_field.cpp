@@ -8,11 +8,15 @@
 #include <random>
 
 #include "core/error.hpp"
+#include "field/geometry.hpp"
 
 namespace lq {
 namespace {
 
 using Complex = std::complex<double>;
+using field_geometry::Geometry;
+using field_geometry::is_feature;
+using field_geometry::unit_or;
 
 // Cotangent weights are clamped into this range: positive, so that the energy
 // stays convex and every edge couples its vertices, even on bad meshes.
@@ -21,11 +25,6 @@ constexpr double kMinWeight = 1e-3, kMaxWeight = 1e3;
 struct Frame {
   Vec3 e, b, n;  // orthonormal, right-handed: b = n x e
 };
-
-Vec3 unit_or(const Vec3& v, const Vec3& fallback) {
-  const double l = v.norm();
-  return l > 0 && std::isfinite(l) ? v / l : fallback;
-}
 
 // A unit vector perpendicular to the unit vector n.
 Vec3 any_tangent(const Vec3& n) {
@@ -74,46 +73,8 @@ Complex half_angle(const Complex& w) {
 
 Complex fourth_root(const Complex& unit) { return half_angle(half_angle(unit)); }
 
-struct Geometry {
-  std::vector<Vec3> face_normal;    // unit
-  std::vector<double> face_area;
-  std::vector<Vec3> vertex_normal;  // unit, area-weighted
-  std::vector<char> on_feature;     // the vertex has a curve or boundary edge
-};
-
-bool is_feature(const Model& model, EdgeHandle e) { return model.is_curve(e) || model.mesh.is_boundary(e); }
-
 Vec3 halfedge_direction(const TriMesh& mesh, HalfedgeHandle h) {
   return unit_or(mesh.point(mesh.to_vertex_handle(h)) - mesh.point(mesh.from_vertex_handle(h)), Vec3(0, 0, 0));
-}
-
-Geometry geometry_of(const Model& model) {
-  const TriMesh& mesh = model.mesh;
-  Geometry g;
-  g.face_normal.assign(mesh.n_faces(), Vec3(0, 0, 1));
-  g.face_area.assign(mesh.n_faces(), 0.0);
-  std::vector<Vec3> weighted(mesh.n_vertices(), Vec3(0, 0, 0));
-  for (auto f : mesh.faces()) {
-    if (f.deleted()) continue;
-    auto h = f.halfedge();
-    const Vec3& p0 = mesh.point(h.from());
-    const Vec3& p1 = mesh.point(h.to());
-    const Vec3& p2 = mesh.point(h.next().to());
-    const Vec3 c = OpenMesh::cross(p1 - p0, p2 - p0);  // twice the area times the normal
-    g.face_area[f.idx()] = 0.5 * c.norm();
-    g.face_normal[f.idx()] = unit_or(c, Vec3(0, 0, 1));
-    for (auto v : f.vertices()) weighted[v.idx()] += c;
-  }
-  g.vertex_normal.resize(mesh.n_vertices());
-  for (auto v : mesh.vertices()) {
-    Vec3 fallback(0, 0, 1);
-    for (auto f : v.faces()) fallback = g.face_normal[f.idx()];
-    g.vertex_normal[v.idx()] = unit_or(weighted[v.idx()], fallback);
-  }
-  g.on_feature.assign(mesh.n_vertices(), 0);
-  for (auto e : mesh.edges())
-    if (!e.deleted() && is_feature(model, e)) g.on_feature[e.v0().idx()] = g.on_feature[e.v1().idx()] = 1;
-  return g;
 }
 
 // Rotating about the vertex h leaves, the first feature halfedge from h on
@@ -157,7 +118,8 @@ Complex feature_corner_cross(const Model& model, HalfedgeHandle h, const Frame& 
 }
 
 // Direction stored at a feature vertex: the curve tangent (mean of its two
-// feature edges), or at a corner or a junction its first feature edge.
+// feature edges), or at a corner, a junction or a sharp turn its first
+// feature edge.
 Vec3 feature_direction(const Model& model, VertexHandle v) {
   const TriMesh& mesh = model.mesh;
   Vec3 first(0, 0, 0), second(0, 0, 0);
@@ -167,7 +129,9 @@ Vec3 feature_direction(const Model& model, VertexHandle v) {
     (count == 0 ? first : second) = halfedge_direction(mesh, h);
     if (++count > 2) break;
   }
-  if (count == 2 && !model.is_corner(v)) return unit_or(first - second, first);
+  // Where the curve turns sharply (by more than classify's default corner
+  // angle, 60 degrees), the mean is no tangent: keep the first edge.
+  if (count == 2 && !model.is_corner(v) && OpenMesh::dot(first, second) < -0.5) return unit_or(first - second, first);
   return first;
 }
 
@@ -312,7 +276,7 @@ CrossField cross_field_from_directions(const Model& model, std::vector<Vec3> dir
   if (directions.size() != mesh.n_vertices())
     throw MeshingError("cross-field: " + std::to_string(directions.size()) + " directions for " +
                        std::to_string(mesh.n_vertices()) + " vertices");
-  const Geometry g = geometry_of(model);
+  const Geometry g = field_geometry::geometry_of(model);
   CrossField field;
   field.direction_ = std::move(directions);
   field.faces_.resize(mesh.n_faces());
@@ -340,7 +304,7 @@ CrossField cross_field_from_directions(const Model& model, std::vector<Vec3> dir
 CrossField compute_cross_field(const Model& model, const CrossFieldOptions& options) {
   const TriMesh& mesh = model.mesh;
   if (mesh.n_faces() == 0) throw InputError("cross-field: the model has no face");
-  const Geometry g = geometry_of(model);
+  const Geometry g = field_geometry::geometry_of(model);
 
   // Unknowns: the free vertices (on no curve), each with its vertex frame.
   std::vector<int> unknown(mesh.n_vertices(), -1);

@@ -1,0 +1,134 @@
+// quad-field IN -o OUT: cross-field and size field of T0, as sidecar records.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "field/field_records.hpp"
+#include "io/model_io.hpp"
+#include "pipeline/cli.hpp"
+#include "pipeline/pipeline.hpp"
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::string point_line(const lq::Vec3& p) {
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, "v %.9g %.9g %.9g\n", p[0], p[1], p[2]);
+  return buffer;
+}
+
+// The crosses as two short segments through every face centroid, a quarter
+// of the face's mean edge length long each way, and the singularities as
+// points (OBJ "l" and "p" elements, for MeshLab).
+std::string crosses_obj(const lq::Model& model, const lq::CrossField& field) {
+  const lq::TriMesh& mesh = model.mesh;
+  std::ostringstream out;
+  out << "# quad-field crosses: 2 segments per face, singularities as points\n";
+  int next = 1;
+  for (auto f : mesh.faces()) {
+    if (f.deleted()) continue;
+    const lq::Vec3 c = mesh.calc_face_centroid(f);
+    double perimeter = 0;
+    for (auto h : f.halfedges()) perimeter += mesh.calc_edge_length(h);
+    const double arm = perimeter / 12;
+    const lq::Cross cross = field.cross_at(f, lq::Vec3(1, 1, 1) / 3);
+    out << point_line(c - arm * cross.first) << point_line(c + arm * cross.first)
+        << point_line(c - arm * cross.second) << point_line(c + arm * cross.second);
+    out << "l " << next << " " << next + 1 << "\nl " << next + 2 << " " << next + 3 << "\n";
+    next += 4;
+  }
+  for (const lq::Singularity& s : field.singularities()) {
+    out << point_line(s.face.is_valid() ? mesh.calc_face_centroid(s.face) : mesh.point(s.vertex));
+    out << "p " << next++ << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return lq::cli::run("quad-field", [&] {
+    std::vector<lq::cli::Flag> flags = lq::cli::common_flags();
+    flags.push_back({"--size", "H", "target edge length H"});
+    flags.push_back({"--size-rel", "R", "target edge length R times the bounding-box diagonal (default 0.01)"});
+    flags.push_back({"--quads", "N", "target edge length chosen to give about N quads"});
+    flags.push_back({"--size-field", "FILE", "prescribed size per vertex: 'size V H' records or one number a line"});
+    flags.push_back({"--size-min", "H", "no size below H"});
+    flags.push_back({"--size-max", "H", "no size above H"});
+    flags.push_back({"--gradation", "G", "neighbouring sizes differ by at most a factor G (default 1.3, 0: off)"});
+    flags.push_back({"--points-per-turn", "N", "points per full turn of curvature (default 16)"});
+    flags.push_back({"--no-curvature", "", "do not adapt the size to the curvature"});
+    flags.push_back({"--no-small-features", "", "do not adapt the size to thin walls and short curves"});
+    flags.push_back({"--crosses", "FILE.obj", "write the crosses as segments, singularities as points"});
+    lq::cli::CommandLine cmd("quad-field", "[IN] [-o OUT] [options]", flags);
+    if (!cmd.parse(argc, argv)) return 0;
+    const auto start = std::chrono::steady_clock::now();
+
+    lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());
+    const double t_read = seconds_since(start);
+    auto mark = std::chrono::steady_clock::now();
+    lq::ClassifyOptions classify;
+    classify.angle = cmd.number("--angle", classify.angle);
+    if (!model.classified) lq::classify_stage(model, classify);
+    lq::compact(model);  // record numbers are the written file's vertex numbers
+    const double t_classify = seconds_since(mark);
+
+    lq::SizeOptions size;
+    size.size = cmd.number("--size", 0);
+    size.size_rel = cmd.number("--size-rel", size.size_rel);
+    size.quads = cmd.integer("--quads", 0);
+    size.size_min = cmd.number("--size-min", 0);
+    size.size_max = cmd.number("--size-max", 0);
+    size.gradation = cmd.number("--gradation", size.gradation);
+    size.points_per_turn = cmd.integer("--points-per-turn", size.points_per_turn);
+    size.curvature = !cmd.has("--no-curvature");
+    size.small_features = !cmd.has("--no-small-features");
+    if (cmd.has("--size-field")) size.prescribed = lq::read_size_file(cmd.text("--size-field"), model);
+
+    mark = std::chrono::steady_clock::now();
+    const lq::CrossField field = lq::compute_cross_field(model);
+    const double t_cross = seconds_since(mark);
+    mark = std::chrono::steady_clock::now();
+    const lq::SizeField sizes = lq::compute_size_field(model, size);
+    const double t_size = seconds_since(mark);
+
+    std::vector<std::string> records = lq::without_field_records(model.stage_records);
+    const std::vector<std::string> cross_records = lq::cross_field_records(field, model);
+    const std::vector<std::string> size_records = lq::size_field_records(sizes, model);
+    records.insert(records.end(), cross_records.begin(), cross_records.end());
+    records.insert(records.end(), size_records.begin(), size_records.end());
+    model.stage_records = std::move(records);
+
+    mark = std::chrono::steady_clock::now();
+    lq::cli::write_output(cmd, model);
+    if (cmd.has("--crosses")) lq::write_text_file(cmd.text("--crosses"), crosses_obj(model, field));
+    const double t_write = seconds_since(mark);
+
+    int singular_faces = 0;
+    for (const lq::Singularity& s : field.singularities()) singular_faces += s.face.is_valid() ? 1 : 0;
+    const int singular_vertices = static_cast<int>(field.singularities().size()) - singular_faces;
+    if (cmd.has("-v"))
+      std::cerr << "quad-field: " << field.singularities().size() << " singularities (" << singular_faces
+                << " faces, " << singular_vertices << " vertices, index sum " << field.index4_sum() << "/4), size "
+                << sizes.min() << " to " << sizes.max() << "; cross-field " << t_cross << " s, size field " << t_size
+                << " s, read " << t_read << " s\n";
+    if (cmd.has("--stats")) {
+      std::ostringstream json;
+      json << "{\n  \"input\": {\"vertices\": " << model.num_model_vertices << ", \"triangles\": " << model.mesh.n_faces()
+           << ", \"surfaces\": " << model.num_surfaces << ", \"curves\": " << model.curves.size() << "},\n"
+           << "  \"field\": {\"singularities\": " << field.singularities().size() << ", \"singular_faces\": "
+           << singular_faces << ", \"singular_vertices\": " << singular_vertices
+           << ", \"index4_sum\": " << field.index4_sum() << ", \"size_min\": " << sizes.min()
+           << ", \"size_max\": " << sizes.max() << "},\n"
+           << "  \"time_s\": {\"read\": " << t_read << ", \"classify\": " << t_classify << ", \"field\": "
+           << t_cross + t_size << ", \"cross_field\": " << t_cross << ", \"size_field\": " << t_size
+           << ", \"write\": " << t_write << ", \"total\": " << seconds_since(start) << "}\n}\n";
+      lq::write_text_file(cmd.text("--stats"), json.str());
+    }
+    return 0;
+  });
+}
