@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "remesh/flip.hpp"
 #include "remesh/refine.hpp"
 
 namespace lq {
@@ -69,6 +70,8 @@ QuadModel pair_stage(Model& model, const SizeRequest& size, const PairOptions& o
   RefineOptions refine;
   refine.max_edge_length = size.resolve(model) * 4.0 / 3.0;
   refine_uniformly(model, refine);
+  delaunay_flips(model);
+  split_curve_ears(model);
   return pair_triangles(model, options, report);
 }
 

@@ -52,7 +52,8 @@ struct Stats {
 // classify: classifies the model unless a sidecar already did.
 ClassifyReport classify_stage(Model& model, const ClassifyOptions& options);
 // quad-pair: refines to the requested size (uniform edge splits: the input is
-// left as it is where already finer), then labels and pairs.
+// left as it is where already finer), swaps edges towards Delaunay inside the
+// surfaces, then labels and pairs.
 QuadModel pair_stage(Model& model, const SizeRequest& size, const PairOptions& options,
                      PairReport* report = nullptr);
 // The reference surface quad-smooth projects onto when no T0 is given: the

@@ -136,6 +136,46 @@ int make_curves_even(Model& model) {
   return static_cast<int>(longest_of_odd.size());
 }
 
+// A curve vertex m whose fan between two curve edges (a-m, m-b) holds a single
+// interior edge m-c: were c labeled like m, edge m-c would pair the fan's two
+// triangles into one quad with a straight angle at m (a flat boundary quad);
+// labeled like a and b, m gets two quads there instead, the regular valence on
+// a straight curve. Curve Steiner points are always such vertices. Relabels
+// such c when its label was random; returns how many.
+int relabel_single_edge_fans(Model& model, const std::vector<char>& random_label) {
+  const TriMesh& mesh = model.mesh;
+  int relabeled = 0;
+  for (auto m : mesh.vertices()) {
+    if (model.is_corner(m) || model.label(m) == kNone) continue;
+    // Start at a curve edge; walk the fan counter-clockwise, counting interior edges.
+    HalfedgeHandle start;
+    for (auto h : mesh.voh_range(m))
+      if (model.is_curve(h.edge())) start = h;
+    if (!start.is_valid()) continue;
+    HalfedgeHandle h = start, single;
+    int interior = 0;
+    for (std::size_t step = 0; step <= mesh.valence(m); ++step) {
+      if (mesh.is_boundary(h)) break;  // the fan ends at an open boundary (a curve edge)
+      h = mesh.next_halfedge_handle(mesh.opposite_halfedge_handle(h));
+      if (model.is_curve(mesh.edge_handle(h))) {
+        if (interior == 1) {
+          const VertexHandle c = mesh.to_vertex_handle(single);
+          if (random_label[model.model_vertex(c)] && model.label(c) == model.label(m)) {
+            model.set_label(c, 1 - model.label(m));
+            ++relabeled;
+          }
+        }
+        interior = 0;
+        if (h == start) break;
+      } else {
+        ++interior;
+        single = h;
+      }
+    }
+  }
+  return relabeled;
+}
+
 // Two-colors the curve graph by a breadth-first sweep, starting each connected
 // part at a corner when it has one (paper, Fig. 8: color the boundary first).
 void label_curves(Model& model) {
@@ -322,11 +362,13 @@ QuadModel pair_triangles(Model& model, const PairOptions& options, PairReport* r
   const CurveGraph even_graph = curve_graph(model);
   std::mt19937 rng(options.seed);
   std::vector<VertexHandle> smoothable;
+  std::vector<char> random_label(model.num_model_vertices, 0);
   for (VertexHandle v : model_vertex_copies(model)) {
     if (!v.is_valid() || !even_graph.incident[model.model_vertex(v)].empty()) continue;
     if (model.label(v) == kNone) {
       model.set_label(v, static_cast<int>(rng() & 1u));
       ++report.random_labels;
+      random_label[model.model_vertex(v)] = 1;
       smoothable.push_back(v);
     } else if (options.smooth_given_labels) {
       smoothable.push_back(v);
@@ -335,6 +377,7 @@ QuadModel pair_triangles(Model& model, const PairOptions& options, PairReport* r
 
   report.monochromatic_before = count_monochromatic(model);
   smooth_labels(model, smoothable, options.max_smoothing_sweeps, report);
+  report.fan_labels_adjusted = relabel_single_edge_fans(model, random_label);
   report.monochromatic_after_smoothing = count_monochromatic(model);
 
   split_monochromatic(model, report);

@@ -25,6 +25,7 @@ struct PairOptions {
 struct PairReport {
   bool curve_labels_kept = false;     // the given curve labels already alternated
   int curve_steiner_points = 0;       // splits that made odd curves even
+  int fan_labels_adjusted = 0;        // random labels changed so no flat quad forms at a curve
   int random_labels = 0;              // interior vertices labeled at random
   int monochromatic_before = 0;       // triangles after the initial labeling
   int monochromatic_after_smoothing = 0;

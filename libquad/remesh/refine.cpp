@@ -1,6 +1,7 @@
 #include "remesh/refine.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace lq {
 
@@ -26,6 +27,30 @@ int refine_uniformly(Model& model, const RefineOptions& options) {
     }
   }
   return added;
+}
+
+int split_curve_ears(Model& model, double min_angle_degrees) {
+  TriMesh& mesh = model.mesh;
+  const double min_cos = std::cos(min_angle_degrees * M_PI / 180.0);
+  std::vector<EdgeHandle> ears;
+  for (auto f : mesh.faces()) {
+    for (auto h : mesh.fh_range(f)) {
+      // h = (a -> m), next = (m -> b): m is the apex, (b, a) the third edge.
+      const HalfedgeHandle next = mesh.next_halfedge_handle(h);
+      const EdgeHandle third = mesh.edge_handle(mesh.next_halfedge_handle(next));
+      if (!model.is_curve(mesh.edge_handle(h)) || !model.is_curve(mesh.edge_handle(next)) ||
+          model.is_curve(third) || mesh.is_boundary(third))
+        continue;
+      const Vec3 m = mesh.point(mesh.to_vertex_handle(h));
+      const Vec3 u = (mesh.point(mesh.from_vertex_handle(h)) - m).normalize_cond();
+      const Vec3 v = (mesh.point(mesh.to_vertex_handle(next)) - m).normalize_cond();
+      if ((u | v) < min_cos) ears.push_back(third);
+    }
+  }
+  std::sort(ears.begin(), ears.end());
+  ears.erase(std::unique(ears.begin(), ears.end()), ears.end());
+  for (EdgeHandle e : ears) split_edge(model, e, mesh.calc_edge_midpoint(e));
+  return static_cast<int>(ears.size());
 }
 
 }  // namespace lq

@@ -16,4 +16,9 @@ struct RefineOptions {
 // number of vertices added.
 int refine_uniformly(Model& model, const RefineOptions& options);
 
+// A triangle (a, m, b) whose two edges at m are curve edges, with a wide angle
+// at m, would pair into a quad that is flat at m: splits its third edge, so
+// that m gets an interior edge. Returns the number of splits.
+int split_curve_ears(Model& model, double min_angle_degrees = 120.0);
+
 }  // namespace lq
