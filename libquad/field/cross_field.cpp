@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <utility>
 
 #include "core/error.hpp"
 #include "field/geometry.hpp"
@@ -95,6 +96,8 @@ HalfedgeHandle first_feature(const Model& model, HalfedgeHandle h, bool clockwis
 // both branches; for other corners a compromise, or a's direction when the
 // mean vanishes (corners of 45 degrees).
 Complex sector_cross(const Model& model, HalfedgeHandle a, HalfedgeHandle b, const Frame& frame) {
+  if (!a.is_valid()) std::swap(a, b);
+  if (!a.is_valid()) return 1.0;  // no feature edge about the vertex after all
   const Complex ua = power4(halfedge_direction(model.mesh, a), frame);
   if (!b.is_valid() || b == a) return ua == 0.0 ? 1.0 : ua;
   const Complex sum = ua + power4(halfedge_direction(model.mesh, b), frame);
