@@ -34,18 +34,8 @@ std::map<std::string, int> manifest_surface_tags() {
   return tags;
 }
 
-// CAD curves that continue each other at a CAD vertex no third curve touches,
-// smoothly (turning less than corner_angle) and between the same two surfaces.
-// A mesh carries no CAD vertices, and build_model marks every line element
-// with the same id 0, so such a pair is one curve here (checked below: both
-// tags end up in one curve). Found by inspection of the files:
-//   kurbelwelle: line entities 16 + 18;  wrenchnut: 20 + 21 and 33 + 34;
-//   mambo S34: 69 + 72 and 114 + 115 (two halves of a circle each).
-const std::map<std::string, int> kSmoothJunctions = {
-    {"cad_gmsh_kurbelwelle.msh", 1}, {"cad_gmsh_wrenchnut.msh", 2}, {"cad_mambo_S34.msh", 2}};
-
-// A dev model read, built and classified; with line_tags_as_curve_ids, each
-// line element's edges first get its entity tag as input curve id.
+// A dev model read, built and classified. build_model gives each line
+// element's edges the rank of its entity tag as input curve id.
 struct Classified {
   MeshSoup soup;
   BuildReport build;
@@ -53,29 +43,12 @@ struct Classified {
   ClassifyReport report;
   double seconds = 0;
 
-  Classified(const std::string& path, bool line_tags_as_curve_ids)
-      : soup(read_mesh(path)), model(build_model<TriMesh>(soup, {}, &build)) {
-    if (line_tags_as_curve_ids) set_curve_ids_from_line_tags();
+  explicit Classified(const std::string& path) : soup(read_mesh(path)), model(build_model<TriMesh>(soup, {}, &build)) {
     const auto start = std::chrono::steady_clock::now();
     report = classify(model);
     seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
-  // What a sidecar with one curve per CAD line entity gives: distinct input ids.
-  void set_curve_ids_from_line_tags();
 };
-
-void Classified::set_curve_ids_from_line_tags() {
-  std::map<std::pair<int, int>, int> tag_of_pair;
-  for (std::size_t i = 0; i < soup.lines.size(); ++i) {
-    const int a = build.point_model[soup.lines[i][0]], b = build.point_model[soup.lines[i][1]];
-    tag_of_pair[{std::min(a, b), std::max(a, b)}] = soup.line_tag[i];
-  }
-  for (auto e : model.mesh.edges()) {
-    const int a = model.model_vertex(e.v0()), b = model.model_vertex(e.v1());
-    const auto it = tag_of_pair.find({std::min(a, b), std::max(a, b)});
-    if (it != tag_of_pair.end()) model.mesh.property(model.e_curve, e) = it->second;
-  }
-}
 
 // Per line tag: the curve ids its line elements got.
 std::map<int, std::set<int>> curves_of_tags(const Classified& c) {
@@ -119,25 +92,22 @@ TEST_CASE("dev CAD models: surfaces and curves follow the MSH entities", "[class
     const std::string path = kModels + "/" + name;
     if (!std::ifstream(path).good()) continue;
     INFO(name);
-    const Classified c(path, false);
+    const Classified c(path);
     const int line_tags = static_cast<int>(std::set<int>(c.soup.line_tag.begin(), c.soup.line_tag.end()).size());
-    const auto junctions = kSmoothJunctions.find(name);
-    const int merged = junctions == kSmoothJunctions.end() ? 0 : junctions->second;
 
     CHECK(c.report.input_surfaces);
     CHECK(c.report.surfaces == tags);
     // The feature edges are exactly the CAD line elements: no extra angle features, none lost.
     CHECK(c.report.feature_edges == distinct_line_edges(c));
-    CHECK(c.report.curves == line_tags - merged);
-    // No CAD curve is split; a curve holds two CAD curves only at a smooth junction.
-    int tags_in_shared_curves = 0;
+    // Every CAD curve is exactly one curve: none split, none merged with another
+    // (two CAD curves that continue each other smoothly keep their own ids).
+    CHECK(c.report.curves == line_tags);
     std::map<int, int> tags_per_curve;
     for (const auto& [tag, curves] : curves_of_tags(c)) {
       CHECK(curves.size() == 1);
       ++tags_per_curve[*curves.begin()];
     }
-    for (const auto& [curve, n] : tags_per_curve) tags_in_shared_curves += n - 1;
-    CHECK(tags_in_shared_curves == merged);
+    for (const auto& [curve, n] : tags_per_curve) CHECK(n == 1);
     WARN(name << ": " << c.report.surfaces << " surfaces, " << c.report.curves << " curves (" << line_tags
               << " line entities), " << c.report.corners << " corners, " << c.report.nonmanifold_edges
               << " non-manifold edges, " << c.report.boundary_loops << " boundary loops, classify "
@@ -146,11 +116,6 @@ TEST_CASE("dev CAD models: surfaces and curves follow the MSH entities", "[class
       largest_faces = c.model.mesh.n_faces();
       largest = name;
     }
-
-    // With one input id per line entity (a sidecar), every CAD curve is one curve.
-    const Classified tagged(path, true);
-    CHECK(tagged.report.curves == line_tags);
-    for (const auto& [tag, curves] : curves_of_tags(tagged)) CHECK(curves.size() == 1);
   }
   INFO("largest: " << largest);
 }
