@@ -377,8 +377,8 @@ QuadModel pair_triangles(Model& model, const PairOptions& options, PairReport* r
 
   report.monochromatic_before = count_monochromatic(model);
   smooth_labels(model, smoothable, options.max_smoothing_sweeps, report);
-  report.fan_labels_adjusted = relabel_single_edge_fans(model, random_label);
   report.monochromatic_after_smoothing = count_monochromatic(model);
+  report.fan_labels_adjusted = relabel_single_edge_fans(model, random_label);
 
   split_monochromatic(model, report);
   report.steiner_points = report.pair_splits + report.isolated_splits;
