@@ -3,9 +3,11 @@ include(Catch)
 
 add_library(lq_catch_main OBJECT catch_main.cpp)
 target_link_libraries(lq_catch_main PUBLIC Catch2::Catch2)
+# Catch2's std::regex use trips GCC 12's false maybe-uninitialized under the sanitizers.
+target_compile_options(lq_catch_main PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 
-# Every test/<module>/ folder is one test executable test_<module> that links
-# the module of the same name (test/e2e links the pipeline and runs the tools).
+# Every test/<module>/ folder is one test executable test_<module> (test/e2e
+# runs the whole pipeline and the tools).
 file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_dirs})
   if(NOT IS_DIRECTORY ${dir})
@@ -16,13 +18,13 @@ foreach(dir ${test_dirs})
   if(NOT sources)
     continue()
   endif()
-  if(TARGET lq_${module})
-    set(library lq_${module})
-  else()
-    set(library lq_pipeline)
-  endif()
   add_executable(test_${module} ${sources} $<TARGET_OBJECTS:lq_catch_main>)
-  target_link_libraries(test_${module} PRIVATE ${library} lq_io Catch2::Catch2)
+  # Tests build their inputs with the earlier stages (read, classify), so every
+  # test links the whole library; the module's own library comes first.
+  if(TARGET lq_${module})
+    target_link_libraries(test_${module} PRIVATE lq_${module})
+  endif()
+  target_link_libraries(test_${module} PRIVATE lq_pipeline Catch2::Catch2)
   target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_${module} PRIVATE
     LQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
