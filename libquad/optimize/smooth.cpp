@@ -73,6 +73,7 @@ class Smoother {
   void merge_doublets();
   void fix_flat_quads();
   void untangle();
+  void rotate_edges();
 
   // Positions and projection hints, to revert a whole pass.
   struct Snapshot {
@@ -159,6 +160,33 @@ class Smoother {
     });
     return faces;
   }
+  // How tangled some faces are, worst first: their number of inverted quads
+  // (Verdict's sj <= 0, against the quad's own normal), of quads folded over
+  // T0 (sj <= 0 only against T0's normal, which can be off where T0 is noisy),
+  // then their minimum sj against T0. Raising the minimum alone can trade one
+  // badly inverted quad for several slightly inverted ones.
+  struct Tangle {
+    int inverted = 0, folded = 0;
+    double min_sj = std::numeric_limits<double>::max();
+    bool better_than(const Tangle& other) const {
+      if (inverted != other.inverted) return inverted < other.inverted;
+      if (folded != other.folded) return folded < other.folded;
+      return min_sj > other.min_sj + 1e-12;
+    }
+    void add(const std::array<Vec3, 4>& p, const Vec3& reference) {
+      const double sj = oriented_scaled_jacobian(p, reference);
+      if (sj <= 0) (oriented_scaled_jacobian(p, Vec3(0, 0, 0)) <= 0 ? inverted : folded)++;
+      min_sj = std::min(min_sj, sj);
+    }
+  };
+  Tangle tangle(const std::vector<FaceHandle>& faces) {
+    Tangle t;
+    for (FaceHandle f : faces) {
+      const Quad q = quad(f);
+      t.add({mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3])}, reference_[f.idx()]);
+    }
+    return t;
+  }
   double local_min_sj(const std::vector<FaceHandle>& faces) {
     double sj = std::numeric_limits<double>::max();
     for (FaceHandle f : faces) sj = std::min(sj, face_sj(f));
@@ -172,7 +200,7 @@ class Smoother {
   }
   // Moves v (all copies) to the projection of p if the sj rule allows it.
   bool try_move(VertexHandle v, const Mobility& m, const Vec3& p, const std::vector<FaceHandle>& faces,
-                double before);
+                const Tangle& before);
   bool optimize_vertex(VertexHandle v);
 
   std::vector<FaceHandle> replace_faces(const std::vector<FaceHandle>& old_faces, const std::vector<Quad>& new_quads,
@@ -188,6 +216,7 @@ class Smoother {
     return mesh_.is_boundary(mesh_.edge_handle(h)) || quads_.is_curve(mesh_.edge_handle(h));
   }
   bool try_hexagon_fix(VertexHandle v, HalfedgeHandle shared);
+  bool try_rotate_edge(HalfedgeHandle shared);
 
   QuadModel& quads_;
   PolyMesh& mesh_;
@@ -261,15 +290,15 @@ bool Smoother::laplacian_target(VertexHandle v, const Mobility& m, Vec3& target)
 
 // The sj rule: no quad may end at sj <= 0, and the local minimum may only drop
 // when it stays above the floor. A tangled neighbourhood (minimum <= 0) accepts
-// any move that raises its minimum.
+// any move that makes it less tangled.
 bool Smoother::try_move(VertexHandle v, const Mobility& m, const Vec3& p, const std::vector<FaceHandle>& faces,
-                        double before) {
+                        const Tangle& before) {
   const Vec3 old_point = mesh_.point(v);
   const int old_hint = hint(v);
   quads_.set_point(v, project(v, m, p));
-  const double after = local_min_sj(faces);
-  const bool accept = before <= 0 ? after > before
-                                  : after > 0 && (after >= before || after >= options_.sj_floor);
+  const Tangle after = tangle(faces);
+  const bool accept = before.min_sj <= 0 ? after.better_than(before)
+                                         : after.min_sj > 0 && (after.min_sj >= before.min_sj || after.min_sj >= options_.sj_floor);
   if (!accept) {
     quads_.set_point(v, old_point);
     hint(v) = old_hint;
@@ -288,11 +317,11 @@ void Smoother::laplacian_pass() {
     Vec3 target;
     if (m.freedom == Freedom::Fixed || !laplacian_target(v, m, target)) continue;
     const std::vector<FaceHandle> faces = faces_around(v);
-    if (!try_move(v, m, target, faces, local_min_sj(faces))) ++report_.moves_undone;
+    if (!try_move(v, m, target, faces, tangle(faces))) ++report_.moves_undone;
   }
 }
 
-// Derivative-free maximisation of the local minimum sj (compass search): steps
+// Derivative-free untangling (compass search: fewer inverted quads, then a higher minimum sj): steps
 // along the tangent directions (on a curve: towards its neighbours), halving
 // the step when none improves. v stays within its mean edge length of where it
 // started, so untangling cannot drag quads across the surface. Returns whether v moved.
@@ -322,7 +351,7 @@ bool Smoother::optimize_vertex(VertexHandle v) {
     const Vec3 t1 = OpenMesh::cross(n, seed).normalize_cond(), t2 = OpenMesh::cross(n, t1);
     for (int k = 0; k < 8; ++k) directions.push_back(std::cos(k * M_PI / 4) * t1 + std::sin(k * M_PI / 4) * t2);
   }
-  double best = local_min_sj(faces);
+  Tangle best = tangle(faces);
   bool moved = false;
   constexpr int kMaxSteps = 40;
   const double min_step = step * 1e-3;
@@ -332,9 +361,9 @@ bool Smoother::optimize_vertex(VertexHandle v) {
       const Vec3 old_point = mesh_.point(v);
       const int old_hint = hint(v);
       quads_.set_point(v, project(v, m, old_point + step * d));
-      const double sj = local_min_sj(faces);
-      if (sj > best + 1e-12 && (mesh_.point(v) - start).norm() <= radius) {
-        best = sj;
+      const Tangle t = tangle(faces);
+      if (t.better_than(best) && (mesh_.point(v) - start).norm() <= radius) {
+        best = t;
         improved = moved = true;
         break;
       }
@@ -512,6 +541,78 @@ bool Smoother::try_hexagon_fix(VertexHandle v, HalfedgeHandle shared) {
   return false;
 }
 
+// The quads Q and N on either side of `shared` form a hexagon H0..H5 (H0 the
+// end of shared, Q = H0..H3, N = H3, H4, H5, H0). Its other two splits into
+// two quads, along H1-H4 or H2-H5, keep every edge joining opposite labels
+// (the diagonal joins hexagon vertices three apart) and the curves (the
+// diagonal is never one). The least tangled split replaces the pair when it is
+// less tangled than the pair; its vertices are then optimised again.
+bool Smoother::try_rotate_edge(HalfedgeHandle shared) {
+  const HalfedgeHandle across = mesh_.opposite_halfedge_handle(shared);
+  if (mesh_.is_boundary(shared) || mesh_.is_boundary(across) || quads_.is_curve(mesh_.edge_handle(shared)))
+    return false;
+  const FaceHandle q = mesh_.face_handle(shared), n = mesh_.face_handle(across);
+  if (quads_.surface(q) != quads_.surface(n)) return false;
+  std::array<VertexHandle, 6> H;
+  H[0] = mesh_.to_vertex_handle(shared);
+  HalfedgeHandle h = shared;
+  for (int i = 1; i < 4; ++i) H[i] = mesh_.to_vertex_handle(h = mesh_.next_halfedge_handle(h));
+  h = mesh_.next_halfedge_handle(across);
+  H[4] = mesh_.to_vertex_handle(h);
+  H[5] = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h));
+  if (std::set<VertexHandle>(H.begin(), H.end()).size() != 6) return false;
+  // The diagonal's ends keep at least two quad edges each.
+  if (mesh_.valence(H[0]) < 3 || mesh_.valence(H[3]) < 3) return false;
+
+  Vec3 normal = reference_[q.idx()] + reference_[n.idx()];
+  if (!(normal.norm() > 0)) normal = principal_normal(q) + principal_normal(n);
+  auto split_tangle = [&](int k) {
+    Tangle t;
+    for (int start : {k, k + 3}) {
+      std::array<Vec3, 4> p;
+      for (int i = 0; i < 4; ++i) p[i] = mesh_.point(H[(start + i) % 6]);
+      t.add(p, normal);
+    }
+    return t;
+  };
+  int best = 0;
+  Tangle best_tangle = split_tangle(0);
+  for (int k : {1, 2}) {
+    // The diagonal must be a new edge, or the two quads would share two edges.
+    if (mesh_.find_halfedge(H[k], H[k + 3]).is_valid()) continue;
+    if (const Tangle t = split_tangle(k); t.better_than(best_tangle)) best = k, best_tangle = t;
+  }
+  if (best == 0) return false;
+  auto quad_from = [&](int start) { return Quad{H[start % 6], H[(start + 1) % 6], H[(start + 2) % 6], H[(start + 3) % 6]}; };
+  const std::vector<FaceHandle> added = replace_faces({q, n}, {quad_from(best), quad_from(best + 3)}, quads_.surface(q));
+  if (added.empty()) return false;
+  for (VertexHandle v : H) optimize_vertex(v);
+  return true;
+}
+
+// Edge rotations at every quad still below sj_floor, a bounded number of sweeps.
+void Smoother::rotate_edges() {
+  update_reference_normals();
+  for (int round = 0; round < options_.untangle_rounds; ++round) {
+    std::vector<FaceHandle> low;
+    for (auto f : mesh_.faces())
+      if (!mesh_.status(f).deleted() && face_sj(f) <= 0) low.push_back(f);
+    int rotated = 0;
+    for (FaceHandle f : low) {
+      if (mesh_.status(f).deleted() || face_sj(f) > 0) continue;
+      std::vector<HalfedgeHandle> sides;
+      for (auto h : mesh_.fh_range(f)) sides.push_back(h);
+      for (HalfedgeHandle h : sides)
+        if (try_rotate_edge(h)) {
+          ++rotated;
+          break;
+        }
+    }
+    report_.edges_rotated += rotated;
+    if (rotated == 0) return;
+  }
+}
+
 void Smoother::fix_flat_quads() {
   const double cos_flat = std::cos(options_.flat_angle * M_PI / 180);
   // out = v->b in Q and in = a->v must both bound v's fan for Q to be alone in it.
@@ -574,7 +675,11 @@ void smooth_quads(QuadModel& quads, const Model& t0, const SmoothOptions& option
       break;  // passes are deterministic: the next one would do the same
     }
   }
-  if (options.cleanup) smoother.untangle();
+  if (options.cleanup) {
+    smoother.untangle();
+    smoother.rotate_edges();
+    smoother.untangle();
+  }
   smoother.update_reference_normals();
   r.sj_min_after = smoother.global_min_sj();
   r.inverted_after = smoother.count_inverted();

@@ -21,6 +21,7 @@ struct SmoothReport {
   int moves_undone = 0;         // Laplacian moves rejected by the sj check
   int passes_reverted = 0;      // further passes that lowered the minimum sj
   int vertices_untangled = 0;   // optimisation moves accepted by the untangling step
+  int edges_rotated = 0;        // quad pairs re-split along another hexagon diagonal
   int inverted_after = 0;       // quads still with sj <= 0 at the end
   double sj_min_before = 0, sj_min_after = 0;
 };
@@ -29,8 +30,10 @@ struct SmoothReport {
 // boundary quads split first; then each free vertex moves to the centre of its
 // quad-edge neighbours and is projected back onto T0 (curve vertices onto
 // their curve, corners fixed), a move being undone when it breaks the sj rule;
-// last, with cleanup, the vertices of quads with sj <= 0 are optimised
-// (maximising their local minimum sj). sj is measured against T0's
+// last, with cleanup, the vertices of quads below sj_floor are optimised
+// (fewer inverted quads around them, then a higher minimum sj), inverted quads
+// that no move fixes have an edge rotated (their pair with a neighbour re-split
+// along another hexagon diagonal), and the optimisation runs again. sj is measured against T0's
 // orientation, so a quad folded over the surface counts as inverted.
 // Quads and T0 must share surface and curve ids. Throws InputError when a quad
 // surface or curve has no counterpart in t0, or a face is not a quad.

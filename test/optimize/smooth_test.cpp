@@ -254,3 +254,47 @@ TEST_CASE("smoothing refuses a polygon that is not a quad", "[smooth]") {
   QuadModel quads = build_model<PolyMesh>(soup);
   CHECK_THROWS_AS(smooth_quads(quads, rectangle_t0(-1, 2, -1, 2, 2)), InputError);
 }
+
+TEST_CASE("an inverted quad pair is re-split along another hexagon diagonal", "[smooth]") {
+  // A hexagon H0..H5, reflex at H1: its split along H0-H3 has the inverted quad
+  // (H0, H1, H2, H3); along H1-H4 both quads are convex. Every vertex is a
+  // corner, so only an edge rotation can help.
+  MeshSoup soup;
+  soup.points = {Vec3(2, 0, 0),   Vec3(0.5, 0.3, 0), Vec3(-1, 1.7, 0),
+                 Vec3(-2, 0, 0),  Vec3(-1, -1.7, 0), Vec3(1, -1.7, 0)};
+  soup.add_face({0, 1, 2, 3});
+  soup.add_face({3, 4, 5, 0});
+  QuadModel quads = build_model<PolyMesh>(soup);
+  mark(quads, [](const Vec3&) { return 0; }, soup.points);
+  for (auto v : quads.mesh.vertices()) quads.set_label(v, v.idx() % 2);
+  REQUIRE(scaled_jacobian(soup.points[0], soup.points[1], soup.points[2], soup.points[3]) < 0);
+  REQUIRE(scaled_jacobian(soup.points[1], soup.points[2], soup.points[3], soup.points[4]) > 0.2);
+  REQUIRE(scaled_jacobian(soup.points[4], soup.points[5], soup.points[0], soup.points[1]) > 0.2);
+
+  SmoothReport report;
+  smooth_quads(quads, rectangle_t0(-3, 3, -3, 3, 2), {}, &report);
+
+  CHECK(report.edges_rotated == 1);
+  CHECK(report.inverted_after == 0);
+  REQUIRE(quads.mesh.n_faces() == 2);
+  CHECK(quads.mesh.n_vertices() == 6);
+  CHECK(all_quad(quads));
+  CHECK(min_sj(quads) > 0.2);
+  for (int i = 0; i < 6; ++i) CHECK(quads.mesh.point(VertexHandle(i)) == soup.points[i]);
+  // The new diagonal H1-H4 is the one interior edge, joins opposite labels, and
+  // the six hexagon sides keep their curve.
+  int curve_edges = 0;
+  for (auto e : quads.mesh.edges()) {
+    CHECK(quads.label(e.v0()) != quads.label(e.v1()));
+    if (quads.mesh.is_boundary(e)) {
+      CHECK(quads.curve(e) == 0);
+      ++curve_edges;
+    } else {
+      CHECK(quads.curve(e) == QuadModel::kNone);
+      const int a = std::min(e.v0().idx(), e.v1().idx()), b = std::max(e.v0().idx(), e.v1().idx());
+      CHECK(a == 1);
+      CHECK(b == 4);
+    }
+  }
+  CHECK(curve_edges == 6);
+}
