@@ -224,6 +224,7 @@ class Smoother {
   const SmoothOptions& options_;
   SmoothReport& report_;
   std::vector<int> hints_;        // per quad vertex: t0 triangle (surface) or t0 edge (curve)
+  std::map<int, Vec3> anchors_;   // per optimised vertex: where its first optimisation started
   std::vector<Vec3> reference_;   // per face: unit reference normal, or zero
   std::vector<int> face_hints_;   // per face: t0 triangle nearest its centroid
   std::vector<double> offsets_;   // per face: distance of its centroid to T0
@@ -323,8 +324,8 @@ void Smoother::laplacian_pass() {
 
 // Derivative-free untangling (compass search: fewer inverted quads, then a higher minimum sj): steps
 // along the tangent directions (on a curve: towards its neighbours), halving
-// the step when none improves. v stays within its mean edge length of where it
-// started, so untangling cannot drag quads across the surface. Returns whether v moved.
+// the step when none improves. v stays within its mean edge length of where its
+// first optimisation started, so untangling cannot drag quads across the surface. Returns whether v moved.
 bool Smoother::optimize_vertex(VertexHandle v) {
   const Mobility m = mobility(v);
   if (m.freedom == Freedom::Fixed) return false;
@@ -336,7 +337,8 @@ bool Smoother::optimize_vertex(VertexHandle v) {
   if (edges == 0) return false;
   const double radius = step / edges;
   step = radius / 2;
-  const Vec3 start = mesh_.point(v);
+  // Every round and repair optimises again: the bound holds from the first start.
+  const Vec3 start = anchors_.emplace(v.idx(), mesh_.point(v)).first->second;
   if (m.freedom == Freedom::Curve) {
     for (VertexHandle w : curve_neighbours(v, m.id))
       directions.push_back((mesh_.point(w) - mesh_.point(v)).normalize_cond());
