@@ -140,11 +140,14 @@ int make_curves_even(Model& model) {
 // interior edge m-c: were c labeled like m, edge m-c would pair the fan's two
 // triangles into one quad with a straight angle at m (a flat boundary quad);
 // labeled like a and b, m gets two quads there instead, the regular valence on
-// a straight curve. Curve Steiner points are always such vertices. Relabels
-// such c when its label was random; returns how many.
-int relabel_single_edge_fans(Model& model, const std::vector<char>& random_label) {
+// a straight curve. Curve Steiner points are always such vertices. A c whose
+// label was random gets the other label; a c whose label is fixed (on a curve,
+// or given) has m-c split instead, the new vertex taking the other label.
+// Returns the number of relabeled vertices and of splits.
+std::pair<int, int> fix_single_edge_fans(Model& model, const std::vector<char>& random_label) {
   const TriMesh& mesh = model.mesh;
   int relabeled = 0;
+  std::vector<EdgeHandle> to_split;
   for (auto m : mesh.vertices()) {
     if (model.is_corner(m) || model.label(m) == kNone) continue;
     // Start at a curve edge; walk the fan counter-clockwise, counting interior edges.
@@ -160,9 +163,13 @@ int relabel_single_edge_fans(Model& model, const std::vector<char>& random_label
       if (model.is_curve(mesh.edge_handle(h))) {
         if (interior == 1) {
           const VertexHandle c = mesh.to_vertex_handle(single);
-          if (random_label[model.model_vertex(c)] && model.label(c) == model.label(m)) {
-            model.set_label(c, 1 - model.label(m));
-            ++relabeled;
+          if (model.label(c) == model.label(m)) {
+            if (random_label[model.model_vertex(c)]) {
+              model.set_label(c, 1 - model.label(m));
+              ++relabeled;
+            } else {
+              to_split.push_back(mesh.edge_handle(single));
+            }
           }
         }
         interior = 0;
@@ -173,7 +180,14 @@ int relabel_single_edge_fans(Model& model, const std::vector<char>& random_label
       }
     }
   }
-  return relabeled;
+  std::sort(to_split.begin(), to_split.end());
+  to_split.erase(std::unique(to_split.begin(), to_split.end()), to_split.end());
+  for (EdgeHandle e : to_split) {
+    const VertexHandle a = mesh.from_vertex_handle(mesh.halfedge_handle(e, 0));
+    const VertexHandle v = split_edge(model, e, mesh.calc_edge_midpoint(e));
+    model.set_label(v, 1 - model.label(a));
+  }
+  return {relabeled, static_cast<int>(to_split.size())};
 }
 
 // Two-colors the curve graph by a breadth-first sweep, starting each connected
@@ -378,10 +392,10 @@ QuadModel pair_triangles(Model& model, const PairOptions& options, PairReport* r
   report.monochromatic_before = count_monochromatic(model);
   smooth_labels(model, smoothable, options.max_smoothing_sweeps, report);
   report.monochromatic_after_smoothing = count_monochromatic(model);
-  report.fan_labels_adjusted = relabel_single_edge_fans(model, random_label);
+  std::tie(report.fan_labels_adjusted, report.fan_splits) = fix_single_edge_fans(model, random_label);
 
   split_monochromatic(model, report);
-  report.steiner_points = report.pair_splits + report.isolated_splits;
+  report.steiner_points = report.pair_splits + report.isolated_splits + report.fan_splits;
 
   const std::vector<std::vector<VertexHandle>> quads = same_label_pairs(model);
   for (auto f : model.mesh.faces()) report.triangles += f.is_valid();

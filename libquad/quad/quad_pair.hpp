@@ -26,12 +26,13 @@ struct PairReport {
   bool curve_labels_kept = false;     // the given curve labels already alternated
   int curve_steiner_points = 0;       // splits that made odd curves even
   int fan_labels_adjusted = 0;        // random labels changed so no flat quad forms at a curve
+  int fan_splits = 0;                 // fixed-label fan edges split for the same reason
   int random_labels = 0;              // interior vertices labeled at random
   int monochromatic_before = 0;       // triangles after the initial labeling
   int monochromatic_after_smoothing = 0;
   int smoothing_sweeps = 0;           // sweeps run, the last one without a flip
   int label_flips = 0;
-  int steiner_points = 0;             // splits that removed monochromatic triangles
+  int steiner_points = 0;             // splits that removed monochromatic triangles, and fan splits
   int pair_splits = 0;                //   of them: shared edge of two adjacent ones
   int isolated_splits = 0;            //   of them: longest edge of an isolated one
   int triangles = 0;                  // triangles paired (after the splits)

@@ -157,7 +157,7 @@ void check_pairing(const Model& tri, const QuadModel& quad, const PairReport& re
   CHECK(surface_euler(quad) == input_euler);
   CHECK(surface_euler(tri) == input_euler);
   CHECK(quad.num_model_vertices == input_model_vertices + report.curve_steiner_points + report.steiner_points);
-  CHECK(report.steiner_points == report.pair_splits + report.isolated_splits);
+  CHECK(report.steiner_points == report.pair_splits + report.isolated_splits + report.fan_splits);
 }
 
 struct Shape {
