@@ -52,10 +52,7 @@ std::string crosses_obj(const lq::Model& model, const lq::CrossField& field) {
 
 int main(int argc, char** argv) {
   return lq::cli::run("quad-field", [&] {
-    std::vector<lq::cli::Flag> flags = lq::cli::common_flags();
-    flags.push_back({"--size", "H", "target edge length H"});
-    flags.push_back({"--size-rel", "R", "target edge length R times the bounding-box diagonal (default 0.01)"});
-    flags.push_back({"--quads", "N", "target edge length chosen to give about N quads"});
+    std::vector<lq::cli::Flag> flags = lq::cli::common_and_size_flags();  // --size-rel defaults to 0.01 here
     flags.push_back({"--size-field", "FILE", "prescribed size per vertex: 'size V H' records or one number a line"});
     flags.push_back({"--size-min", "H", "no size below H"});
     flags.push_back({"--size-max", "H", "no size above H"});

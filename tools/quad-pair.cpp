@@ -6,15 +6,12 @@
 
 int main(int argc, char** argv) {
   return lq::cli::run("quad-pair", [&] {
-    std::vector<lq::cli::Flag> flags = lq::cli::common_flags();
-    flags.push_back({"--size", "H", "refine the input to edge length about H first"});
-    flags.push_back({"--size-rel", "R", "the same, H = R times the bounding-box diagonal"});
-    flags.push_back({"--quads", "N", "the same, H chosen to give about N quads"});
+    std::vector<lq::cli::Flag> flags = lq::cli::common_and_size_flags();
     flags.push_back({"--seed", "S", "seed of the random labels (default 1)"});
     lq::cli::CommandLine cmd("quad-pair", "[IN] [-o OUT] [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;
     lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());
-    lq::SizeRequest size{cmd.number("--size", 0), cmd.number("--size-rel", 0), cmd.integer("--quads", 0)};
+    const lq::SizeRequest size = lq::size_request(cmd);
     lq::PairOptions options;
     options.seed = static_cast<unsigned>(cmd.integer("--seed", static_cast<int>(options.seed)));
     lq::PairReport report;

@@ -14,10 +14,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 int main(int argc, char** argv) {
   return lq::cli::run("quadmesh", [&] {
-    std::vector<lq::cli::Flag> flags = lq::cli::common_flags();
-    flags.push_back({"--size", "H", "target edge length"});
-    flags.push_back({"--size-rel", "R", "target edge length as a fraction of the bounding-box diagonal"});
-    flags.push_back({"--quads", "N", "aim at about N quads"});
+    std::vector<lq::cli::Flag> flags = lq::cli::common_and_size_flags();
     flags.push_back({"--seed", "S", "seed of the random labels (default 1)"});
     flags.push_back({"--iterations", "N", "smoothing passes (default 1)"});
     lq::cli::CommandLine cmd("quadmesh", "IN -o OUT [options]", flags);
@@ -26,7 +23,7 @@ int main(int argc, char** argv) {
 
     lq::PipelineOptions options;
     options.classify.angle = cmd.number("--angle", options.classify.angle);
-    options.size = {cmd.number("--size", 0), cmd.number("--size-rel", 0), cmd.integer("--quads", 0)};
+    options.size = lq::size_request(cmd);
     options.pair.seed = static_cast<unsigned>(cmd.integer("--seed", static_cast<int>(options.pair.seed)));
     options.smooth.iterations = cmd.integer("--iterations", options.smooth.iterations);
 

@@ -108,6 +108,14 @@ template QuadModel read_input(const CommandLine&, const std::string&);
 template void write_output(const CommandLine&, const Model&);
 template void write_output(const CommandLine&, const QuadModel&);
 
+std::vector<Flag> common_and_size_flags() {
+  std::vector<Flag> flags = common_flags();
+  flags.push_back({"--size", "H", "target edge length H"});
+  flags.push_back({"--size-rel", "R", "target edge length R times the bounding-box diagonal"});
+  flags.push_back({"--quads", "N", "target edge length chosen to give about N quads"});
+  return flags;
+}
+
 int run(const std::string& tool, const std::function<int()>& body) {
   try {
     return body();

@@ -50,6 +50,8 @@ class CommandLine {
 
 // Flags most tools take (DESIGN.md "Common flags").
 std::vector<Flag> common_flags();
+// Common flags plus the size request: --size, --size-rel, --quads.
+std::vector<Flag> common_and_size_flags();
 
 // Reads the tool's input model ("-" = stdin) with the --weld-tol flag and
 // prints the repairs on stderr unless -q.

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "pipeline/cli.hpp"
 #include "remesh/flip.hpp"
 #include "remesh/refine.hpp"
 
@@ -55,6 +56,10 @@ double SizeRequest::resolve(const Model& model) const {
   if (size_rel > 0) return size_rel * bbox_diagonal(model.mesh);
   if (quads > 0) return std::sqrt(surface_area(model.mesh) / quads);
   return 0;
+}
+
+SizeRequest size_request(const cli::CommandLine& cmd) {
+  return {cmd.number("--size", 0), cmd.number("--size-rel", 0), cmd.integer("--quads", 0)};
 }
 
 ClassifyReport classify_stage(Model& model, const ClassifyOptions& options) {

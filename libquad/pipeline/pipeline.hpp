@@ -25,6 +25,12 @@ struct SizeRequest {
   double resolve(const Model& model) const;
 };
 
+namespace cli {
+class CommandLine;
+}
+// The request of the --size, --size-rel and --quads flags.
+SizeRequest size_request(const cli::CommandLine& cmd);
+
 struct PipelineOptions {
   ClassifyOptions classify;
   SizeRequest size;
