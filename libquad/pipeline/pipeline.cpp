@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -141,6 +142,11 @@ QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats
 }
 
 double peak_rss_mb() {
+  // VmHWM belongs to this program's address space; ru_maxrss would also keep
+  // the peak of the process that forked us before exec (a benchmark driver).
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // kB
   struct rusage usage {};
   getrusage(RUSAGE_SELF, &usage);
   return usage.ru_maxrss / 1024.0;  // Linux reports KiB
