@@ -215,6 +215,7 @@ class Smoother {
   bool splits_fan(HalfedgeHandle h) const {
     return mesh_.is_boundary(mesh_.edge_handle(h)) || quads_.is_curve(mesh_.edge_handle(h));
   }
+  bool hexagon_of(HalfedgeHandle shared, std::array<VertexHandle, 6>& ring) const;
   bool try_hexagon_fix(VertexHandle v, HalfedgeHandle shared);
   bool try_rotate_edge(HalfedgeHandle shared);
 
@@ -467,6 +468,24 @@ void Smoother::merge_doublets() {
   }
 }
 
+// The hexagon of the two quads on either side of `shared` (not a curve, not
+// on the boundary, one surface): the quad of `shared` from its end, then the
+// other quad's two vertices off the shared edge. False when the quads share
+// more than that edge.
+bool Smoother::hexagon_of(HalfedgeHandle shared, std::array<VertexHandle, 6>& ring) const {
+  const HalfedgeHandle across = mesh_.opposite_halfedge_handle(shared);
+  if (mesh_.is_boundary(shared) || mesh_.is_boundary(across) || quads_.is_curve(mesh_.edge_handle(shared)))
+    return false;
+  if (quads_.surface(mesh_.face_handle(shared)) != quads_.surface(mesh_.face_handle(across))) return false;
+  ring[0] = mesh_.to_vertex_handle(shared);
+  HalfedgeHandle h = shared;
+  for (int i = 1; i < 4; ++i) ring[i] = mesh_.to_vertex_handle(h = mesh_.next_halfedge_handle(h));
+  h = mesh_.next_halfedge_handle(across);
+  ring[4] = mesh_.to_vertex_handle(h);
+  ring[5] = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h));
+  return std::set<VertexHandle>(ring.begin(), ring.end()).size() == 6;
+}
+
 // A curve vertex v whose fan between two curve (or boundary) edges is a single
 // quad Q = (a, v, b, c) nearly straight at v. Q and its neighbour N across the
 // edge `shared` (c-a or b-c) form a hexagon H0..H5, labelled so that H1-H2 is
@@ -476,22 +495,11 @@ void Smoother::merge_doublets() {
 // which gives v a second quad: the irregular vertex moves inside, to P and R
 // (valence 3). Undone unless the minimum sj of the region increases.
 bool Smoother::try_hexagon_fix(VertexHandle v, HalfedgeHandle shared) {
-  const HalfedgeHandle across = mesh_.opposite_halfedge_handle(shared);
-  if (mesh_.is_boundary(across) || quads_.is_curve(mesh_.edge_handle(shared))) return false;
-  const FaceHandle q = mesh_.face_handle(shared), n = mesh_.face_handle(across);
-  if (quads_.surface(q) != quads_.surface(n)) return false;
-  // Q from the end of `shared`, then N's two vertices off the shared edge.
-  // ring: Q's four vertices from shared's end, then N's two off the shared edge:
-  // (a, v, b, c, d, x) when shared = c->a, (c, a, v, b, y, e) when shared = b->c.
+  // ring: (a, v, b, c, d, x) when shared = c->a, (c, a, v, b, y, e) when shared = b->c.
   std::array<VertexHandle, 6> ring;
-  ring[0] = mesh_.to_vertex_handle(shared);
-  HalfedgeHandle h = shared;
-  for (int i = 1; i < 4; ++i) ring[i] = mesh_.to_vertex_handle(h = mesh_.next_halfedge_handle(h));
-  h = mesh_.next_halfedge_handle(across);
-  ring[4] = mesh_.to_vertex_handle(h);
-  ring[5] = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h));
-  if (std::set<VertexHandle>(ring.begin(), ring.end()).size() != 6) return false;
+  if (!hexagon_of(shared, ring)) return false;
   if (ring[1] != v && ring[2] != v) return false;
+  const FaceHandle q = mesh_.face_handle(shared), n = mesh_.opposite_face_handle(shared);
   // H = (x, a, v, b, c, d) or (a, v, b, y, e, c): H1-H2 is a curve edge at v.
   std::array<VertexHandle, 6> H;
   const int offset = ring[1] == v ? 5 : 1;
@@ -550,19 +558,9 @@ bool Smoother::try_hexagon_fix(VertexHandle v, HalfedgeHandle shared) {
 // diagonal is never one). The least tangled split replaces the pair when it is
 // less tangled than the pair; its vertices are then optimised again.
 bool Smoother::try_rotate_edge(HalfedgeHandle shared) {
-  const HalfedgeHandle across = mesh_.opposite_halfedge_handle(shared);
-  if (mesh_.is_boundary(shared) || mesh_.is_boundary(across) || quads_.is_curve(mesh_.edge_handle(shared)))
-    return false;
-  const FaceHandle q = mesh_.face_handle(shared), n = mesh_.face_handle(across);
-  if (quads_.surface(q) != quads_.surface(n)) return false;
   std::array<VertexHandle, 6> H;
-  H[0] = mesh_.to_vertex_handle(shared);
-  HalfedgeHandle h = shared;
-  for (int i = 1; i < 4; ++i) H[i] = mesh_.to_vertex_handle(h = mesh_.next_halfedge_handle(h));
-  h = mesh_.next_halfedge_handle(across);
-  H[4] = mesh_.to_vertex_handle(h);
-  H[5] = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h));
-  if (std::set<VertexHandle>(H.begin(), H.end()).size() != 6) return false;
+  if (!hexagon_of(shared, H)) return false;
+  const FaceHandle q = mesh_.face_handle(shared), n = mesh_.opposite_face_handle(shared);
   // The diagonal's ends keep at least two quad edges each.
   if (mesh_.valence(H[0]) < 3 || mesh_.valence(H[3]) < 3) return false;
 
