@@ -80,7 +80,6 @@ std::vector<Flag> common_flags() {
       {"--angle", "DEG", "feature dihedral angle threshold (default 40)"},
       {"--weld-tol", "D", "weld points closer than D (default 0: exact duplicates)"},
       {"--stats", "FILE", "write the stats JSON to FILE"},
-      {"--threads", "N", "worker threads (default 1)"},
       {"-q", "", "quiet: no warnings on stderr"},
       {"-v", "", "verbose: stage timings on stderr"},
   };
