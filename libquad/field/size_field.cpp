@@ -9,35 +9,19 @@
 #include <queue>
 #include <sstream>
 
-// Boost 1.74 reaches one of its own deprecated headers from geometry.hpp.
-#define BOOST_ALLOW_DEPRECATED_HEADERS
-#include <boost/geometry.hpp>
-#include <boost/geometry/index/rtree.hpp>
-#include <boost/iterator/function_output_iterator.hpp>
-
+#include "core/box_tree.hpp"
 #include "core/error.hpp"
 #include "field/geometry.hpp"
 
 namespace lq {
 namespace {
 
-namespace bg = boost::geometry;
-namespace bgi = boost::geometry::index;
-using BoxPoint = bg::model::point<double, 3, bg::cs::cartesian>;
-using Box = bg::model::box<BoxPoint>;
-using BoxEntry = std::pair<Box, int>;  // face box, face index
+using namespace box_tree;
 
 using field_geometry::Geometry;
 using field_geometry::is_feature;
 using field_geometry::unit_or;
 
-BoxPoint box_point(const Vec3& p) { return BoxPoint(p[0], p[1], p[2]); }
-
-Box box_around(std::initializer_list<Vec3> points) {
-  Vec3 lo = *points.begin(), hi = lo;
-  for (const Vec3& p : points) lo.minimize(p), hi.maximize(p);
-  return Box(box_point(lo), box_point(hi));
-}
 
 double bbox_diagonal(const TriMesh& mesh) {
   Vec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
@@ -162,7 +146,7 @@ void bound_by_thickness(const Model& model, const Geometry& g, double diagonal, 
     auto h0 = f.halfedge();
     boxes.emplace_back(box_around({mesh.point(h0.from()), mesh.point(h0.to()), mesh.point(h0.next().to())}), f.idx());
   }
-  const bgi::rtree<BoxEntry, bgi::rstar<16>> tree(boxes.begin(), boxes.end());
+  const BoxTree tree(boxes.begin(), boxes.end());
   const double s_min = 1e-9 * diagonal;
   for (auto v : mesh.vertices()) {
     if (v.deleted() || mesh.is_isolated(v)) continue;

@@ -4,31 +4,15 @@
 #include <cmath>
 #include <limits>
 
-// Boost 1.74 reaches one of its own deprecated headers from geometry.hpp.
-#define BOOST_ALLOW_DEPRECATED_HEADERS
-#include <boost/geometry.hpp>
-#include <boost/geometry/index/rtree.hpp>
-#include <boost/iterator/function_output_iterator.hpp>
-
+#include "core/box_tree.hpp"
 #include "core/error.hpp"
 
 namespace lq {
 namespace {
 
-namespace bg = boost::geometry;
-namespace bgi = boost::geometry::index;
-using BoxPoint = bg::model::point<double, 3, bg::cs::cartesian>;
-using Box = bg::model::box<BoxPoint>;
-using BoxEntry = std::pair<Box, int>;  // triangle box, triangle index
+using namespace box_tree;
 
-BoxPoint box_point(const Vec3& p) { return BoxPoint(p[0], p[1], p[2]); }
-
-Box triangle_box(const TriangleTree::Triangle& t) {
-  Vec3 lo = t.a, hi = t.a;
-  lo.minimize(t.b), lo.minimize(t.c);
-  hi.maximize(t.b), hi.maximize(t.c);
-  return Box(box_point(lo), box_point(hi));
-}
+Box triangle_box(const TriangleTree::Triangle& t) { return box_around({t.a, t.b, t.c}); }
 
 Vec3 closest_point_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
   const Vec3 ab = b - a;
@@ -41,7 +25,7 @@ Vec3 closest_point_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
 }  // namespace
 
 struct TriangleTree::Index {
-  bgi::rtree<BoxEntry, bgi::rstar<16>> tree;
+  BoxTree tree;
 };
 
 // Voronoi regions of the triangle (vertices, edges, interior) tested in turn,
