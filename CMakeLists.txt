@@ -50,10 +50,11 @@ lq_module(io lq_core)
 lq_module(classify lq_core)
 lq_module(quality lq_core)
 lq_module(field lq_core lq_quality)
-lq_module(remesh lq_core)
+lq_module(points lq_core lq_field)
+lq_module(remesh lq_core lq_points)
 lq_module(quad lq_core)
 lq_module(optimize lq_core lq_quality)
-lq_module(pipeline lq_io lq_classify lq_field lq_remesh lq_quad lq_optimize lq_quality)
+lq_module(pipeline lq_io lq_classify lq_field lq_points lq_remesh lq_quad lq_optimize lq_quality)
 
 # Every tools/<name>.cpp is an executable <name>.
 file(GLOB tool_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/*.cpp)
