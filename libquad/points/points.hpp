@@ -9,6 +9,7 @@
 // its parent's.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "core/model.hpp"
@@ -45,5 +46,61 @@ struct PointSet {
   std::vector<GeneratedPoint> points;
   int num_curve_points = 0;  // corners + curve points: points[0, num_curve_points)
 };
+
+struct PointOptions {
+  // A candidate is rejected when an existing point of its surface lies within
+  // alpha * h of it in the L-infinity norm of the candidate's cross frame
+  // (first, second, normal). 0.7 keeps the axis neighbours at distance h and
+  // the diagonal ones (L-infinity distance h too) and rejects the near
+  // duplicates two fronts make where they meet (docs/algorithms/points.md).
+  double alpha = 0.7;
+  // Triangles one walk may visit before the candidate is given up.
+  int max_walk_triangles = 10000;
+  // Accepted surface points at most: 0 derives a bound from the area and the
+  // size field (four times what the exclusion squares can pack). Exceeding it
+  // is a MeshingError.
+  int max_points = 0;
+};
+
+struct PointReport {
+  int corner_points = 0;
+  int curve_points = 0;    // on curve edges (corners not counted)
+  int surface_points = 0;
+  int candidates = 0;               // spawned directions that were walked
+  int skipped_directions = 0;       // at curve points: along the curve or out of the surface
+  int rejected_exclusion = 0;       // too close to an existing point
+  int rejected_left_surface = 0;    // the walk reached a curve or a boundary first
+  int rejected_walk = 0;            // degenerate geometry or too many triangles
+  long long walk_triangles = 0;     // triangles visited by all walks
+  double mean_walk_triangles() const { return candidates > 0 ? double(walk_triangles) / candidates : 0.0; }
+};
+
+// The points of the quad mesh on T0 (a classified model: curves, corners).
+// Throws InputError for invalid options or a model without faces.
+PointSet generate_points(const Model& t0, const CrossField& cross, const SizeField& size,
+                         const PointOptions& options = {}, PointReport* report = nullptr);
+
+// The cross of the field at a point of face f given by barycentric
+// coordinates in circulator order (f.vertices(), as GeneratedPoint::bary and
+// SizeField::size_at): CrossField::cross_at takes them in the order of the
+// from-vertices of the face's halfedges, which is that order rotated by one.
+Cross cross_at_point(const CrossField& cross, FaceHandle f, const Vec3& bary);
+
+// The position of barycentric coordinates (circulator order) in face f:
+// GeneratedPoint::position of a surface point.
+Vec3 point_on_face(const TriMesh& mesh, FaceHandle f, const Vec3& bary);
+
+// Sidecar records of the points, one per point in PointSet order
+// (docs/FORMATS.md):
+//   point corner V L            corner at model vertex V, label L
+//   point curve A B T L         on the curve edge of model vertices A, B at A + T (B - A)
+//   point surface F B0 B1 B2 L P  in face F at barycentric B0 B1 B2 (circulator
+//                               order), label L, spawned by point number P
+std::vector<std::string> point_records(const PointSet& points, const Model& t0);
+// The points of the "point" records among `records` (others are skipped);
+// throws InputError("<name>: line N: <cause>") for a malformed record.
+PointSet points_from_records(const std::vector<std::string>& records, const Model& t0, const std::string& name);
+// `records` without "point" records, so that running the stage again replaces them.
+std::vector<std::string> without_point_records(const std::vector<std::string>& records);
 
 }  // namespace lq

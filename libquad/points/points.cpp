@@ -1,0 +1,480 @@
+#include "points/points.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "core/box_tree.hpp"
+#include "core/error.hpp"
+#include "points/curve_edges.hpp"
+
+namespace lq {
+namespace {
+
+using points_detail::CurveEdges;
+namespace bgi = box_tree::bgi;
+using PointEntry = std::pair<box_tree::BoxPoint, int>;  // a point and its index
+using PointTree = bgi::rtree<PointEntry, bgi::quadratic<16>>;
+
+// A curve point stays this far (in edge parameter) from the edge's ends: the
+// remesher splits the edge there, and a split at an end would be a zero edge.
+constexpr double kMinEdgeParameter = 1e-6;
+// A direction within 45 degrees of a curve's tangent runs along the curve.
+constexpr double kAlongCurve = 0.70710678118654752;
+// At a corner, a direction closer than 10 degrees (its sine) to a curve edge
+// runs along the curve.
+constexpr double kNearCurveSine = 0.17364817766693035;
+
+bool is_feature(const Model& model, EdgeHandle e) { return model.is_curve(e) || model.mesh.is_boundary(e); }
+
+// The three halfedges of a face, h[k] ending at its k-th vertex (circulator order).
+std::array<HalfedgeHandle, 3> face_halfedges(const TriMesh& mesh, FaceHandle f) {
+  const HalfedgeHandle h0 = mesh.halfedge_handle(f);
+  const HalfedgeHandle h1 = mesh.next_halfedge_handle(h0);
+  return {h0, h1, mesh.next_halfedge_handle(h1)};
+}
+
+struct Triangle {
+  Vec3 p[3];
+  Vec3 n;             // unit normal
+  double area2 = 0;   // twice the area
+
+  Triangle(const TriMesh& mesh, FaceHandle f) {
+    const auto h = face_halfedges(mesh, f);
+    for (int k = 0; k < 3; ++k) p[k] = mesh.point(mesh.to_vertex_handle(h[k]));
+    const Vec3 c = OpenMesh::cross(p[1] - p[0], p[2] - p[0]);
+    area2 = c.norm();
+    n = area2 > 0 ? c / area2 : Vec3(0, 0, 0);
+  }
+  // Barycentric coordinates of x (projected onto the plane).
+  Vec3 bary(const Vec3& x) const {
+    Vec3 b;
+    for (int k = 0; k < 3; ++k)
+      b[k] = OpenMesh::dot(OpenMesh::cross(p[(k + 2) % 3] - p[(k + 1) % 3], x - p[(k + 1) % 3]), n) / area2;
+    return b;
+  }
+  // Change of the barycentric coordinates along the tangent vector u.
+  Vec3 bary_change(const Vec3& u) const {
+    Vec3 b;
+    for (int k = 0; k < 3; ++k) b[k] = OpenMesh::dot(OpenMesh::cross(p[(k + 2) % 3] - p[(k + 1) % 3], u), n) / area2;
+    return b;
+  }
+  Vec3 at(const Vec3& b) const { return b[0] * p[0] + b[1] * p[1] + b[2] * p[2]; }
+};
+
+// Coordinates rounded onto the triangle: tiny negatives to 0, sum 1.
+Vec3 clamp_bary(Vec3 b) {
+  for (int k = 0; k < 3; ++k) b[k] = std::max(b[k], 0.0);
+  const double sum = b[0] + b[1] + b[2];
+  return sum > 0 ? b / sum : Vec3(1, 1, 1) / 3;
+}
+
+enum class WalkStatus { found, left_surface, failed };
+
+struct WalkResult {
+  WalkStatus status = WalkStatus::failed;
+  FaceHandle face;
+  Vec3 bary;
+  int triangles = 0;
+};
+
+// Section 3.2.1: the point of T0 at distance h from p on the circle in the
+// plane of the direction d and the normal n of p's face f, found by walking
+// the section of T0 by that plane from p in direction d, triangle by
+// triangle, until it leaves the sphere of radius h. The walk stops at curve
+// and boundary edges: a point never crosses onto another surface.
+WalkResult walk(const Model& model, FaceHandle f, const Vec3& p, const Vec3& d, double h, int max_triangles) {
+  const TriMesh& mesh = model.mesh;
+  WalkResult result;
+  Triangle tri(mesh, f);
+  const Vec3 m = OpenMesh::cross(d, tri.n);  // normal of the cutting plane
+  if (!(tri.area2 > 0) || !(m.norm() > 0.5)) return result;
+  Vec3 q = p, u = d;
+  for (result.triangles = 1; result.triangles <= max_triangles; ++result.triangles) {
+    const Vec3 beta = tri.bary(q), delta = tri.bary_change(u);
+    double s_exit = HUGE_VAL;
+    int exit = -1;
+    for (int k = 0; k < 3; ++k) {
+      if (!(delta[k] < 0)) continue;
+      const double s = std::max(-beta[k] / delta[k], 0.0);
+      if (s < s_exit) s_exit = s, exit = k;
+    }
+    // The far root of |q + s u - p| = h; q is inside the sphere.
+    const Vec3 w = q - p;
+    const double b = OpenMesh::dot(u, w), c = OpenMesh::sqrnorm(w) - h * h;
+    const double s_circle = -b + std::sqrt(std::max(b * b - c, 0.0));
+    if (s_circle <= s_exit) {
+      result.status = WalkStatus::found;
+      result.face = f;
+      result.bary = clamp_bary(beta + s_circle * delta);
+      return result;
+    }
+    if (exit < 0) return result;
+    const HalfedgeHandle crossed = face_halfedges(mesh, f)[(exit + 2) % 3];
+    if (is_feature(model, mesh.edge_handle(crossed))) {
+      result.status = WalkStatus::left_surface;
+      return result;
+    }
+    Vec3 on_edge = beta + s_exit * delta;
+    on_edge[exit] = 0;
+    q = tri.at(clamp_bary(on_edge));
+    const HalfedgeHandle entry = mesh.opposite_halfedge_handle(crossed);
+    f = mesh.face_handle(entry);
+    tri = Triangle(mesh, f);
+    // The section's direction in the new triangle: along plane x plane,
+    // pointing away from the crossed edge.
+    u = OpenMesh::cross(m, tri.n);
+    const Vec3 inward = OpenMesh::cross(tri.n, mesh.point(mesh.to_vertex_handle(entry)) -
+                                                   mesh.point(mesh.from_vertex_handle(entry)));
+    const double l = u.norm(), side = OpenMesh::dot(u, inward);
+    if (!(tri.area2 > 0) || !(l > 1e-9) || !(std::fabs(side) > 1e-12 * l * inward.norm())) return result;
+    u = side > 0 ? u / l : -u / l;
+  }
+  result.triangles = max_triangles;
+  return result;
+}
+
+// What the front needs of a point to spawn from it: the faces it lies in,
+// with its barycentric coordinates there and the directions it may take.
+struct Spawn {
+  FaceHandle face;
+  Vec3 bary;
+  Vec3 direction;
+};
+
+class Front {
+ public:
+  Front(const Model& t0, const CrossField& cross, const SizeField& size, const PointOptions& options,
+        PointReport& report)
+      : t0_(t0), mesh_(t0.mesh), cross_(cross), size_(size), options_(options), report_(report),
+        edges_(t0), trees_(std::max(t0.num_surfaces, 1)) {}
+
+  PointSet run() {
+    sample_curves();
+    set_.num_curve_points = static_cast<int>(set_.points.size());
+    for (int i = 0; i < set_.num_curve_points; ++i) index_curve_point(i);
+    const long long limit = options_.max_points > 0 ? options_.max_points : automatic_limit();
+    // The FIFO queue: every point is pushed once, when accepted, so the
+    // points array is the queue and `head` its front.
+    std::vector<int> queue = seeds_;
+    queue.reserve(queue.size() + static_cast<std::size_t>(std::min<long long>(limit, 1 << 24)));
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const int i = queue[head];
+      for (const Spawn& s : spawns_of(i)) {
+        const int accepted = try_candidate(i, s);
+        if (accepted < 0) continue;
+        if (report_.surface_points > limit)
+          throw MeshingError("points: more than " + std::to_string(limit) + " surface points (the bound of the area)");
+        queue.push_back(accepted);
+      }
+    }
+    return std::move(set_);
+  }
+
+ private:
+  // --- curves (section 3.1) ---
+
+  int add_corner(VertexHandle v) {
+    GeneratedPoint p;
+    p.kind = PointKind::corner;
+    p.vertex = v;
+    p.position = mesh_.point(v);
+    p.label = 0;  // every curve has an even count: all corners can share one label
+    set_.points.push_back(p);
+    ++report_.corner_points;
+    return static_cast<int>(set_.points.size()) - 1;
+  }
+
+  // Queues point i once.
+  void seed(int i) {
+    if (static_cast<int>(seeded_.size()) <= i) seeded_.resize(i + 1, 0);
+    if (!seeded_[i]) seeds_.push_back(i), seeded_[i] = 1;
+  }
+
+  int corner_point(int model_vertex) {
+    int& index = corner_index_[model_vertex];
+    if (index < 0) index = add_corner(edges_.representative(model_vertex));
+    return index;
+  }
+
+  void sample_curves() {
+    corner_index_.assign(t0_.num_model_vertices, -1);
+    // Corners first, in corner id order (a corner need not end any curve).
+    std::vector<std::pair<int, int>> corners;
+    for (auto v : mesh_.vertices())
+      if (!v.deleted() && t0_.is_corner(v)) corners.emplace_back(t0_.corner(v), t0_.model_vertex(v));
+    std::sort(corners.begin(), corners.end());
+    for (const auto& c : corners)
+      if (corner_index_[c.second] < 0) corner_point(c.second);
+    for (std::size_t id = 0; id < t0_.curves.size(); ++id) sample_curve(static_cast<int>(id));
+    // Corners at the end of no curve spawn too, after the curves.
+    for (std::size_t i = 0; i < set_.points.size(); ++i)
+      if (set_.points[i].kind == PointKind::corner) seed(static_cast<int>(i));
+  }
+
+  // Integral of 1/h over an edge of length l where h goes linearly from h0 to h1.
+  static double inverse_size_integral(double l, double h0, double h1) {
+    const double dh = h1 - h0;
+    return std::fabs(dh) < 1e-9 * h0 ? l / h0 : l * std::log(h1 / h0) / dh;
+  }
+  // The fraction of that edge where the integral reaches `part`.
+  static double inverse_size_fraction(double part, double l, double h0, double h1) {
+    const double dh = h1 - h0;
+    return std::fabs(dh) < 1e-9 * h0 ? part * h0 / l : h0 / dh * std::expm1(part * dh / l);
+  }
+
+  void sample_curve(int id) {
+    const std::vector<int>& chain = t0_.curves[id].vertices;
+    if (chain.size() < 2) return;
+    const bool closed = t0_.curves[id].closed();
+    const VertexHandle first = edges_.representative(chain.front());
+    const bool from_corner = t0_.is_corner(first);
+    const std::size_t n_edges = chain.size() - 1;
+    std::vector<double> cumulative(n_edges + 1, 0.0), h(chain.size());
+    for (std::size_t k = 0; k < chain.size(); ++k) h[k] = size_.at(edges_.representative(chain[k]));
+    std::vector<double> length(n_edges);
+    for (std::size_t k = 0; k < n_edges; ++k) {
+      length[k] = (mesh_.point(edges_.representative(chain[k + 1])) - mesh_.point(edges_.representative(chain[k])))
+                      .norm();
+      cumulative[k + 1] = cumulative[k] + inverse_size_integral(length[k], h[k], h[k + 1]);
+    }
+    const double total = cumulative.back();
+    // Section 3.1: the count rounded to an even number, at least 2.
+    const int segments = 2 * std::max(1, static_cast<int>(std::min(std::round(total / 2), 5e8)));
+    // An open curve (or a loop through a corner) has its ends as points and
+    // segments - 1 points between; a loop without a corner gets `segments`
+    // points, the first half a segment from its start.
+    const bool ends_are_points = !closed || from_corner;
+    if (ends_are_points) seed(corner_point(chain.front()));
+    const int count = ends_are_points ? segments - 1 : segments;
+    std::size_t edge = 0;
+    for (int k = 1; k <= count; ++k) {
+      const double target = total * (ends_are_points ? k : k - 0.5) / segments;
+      while (edge + 1 < n_edges && cumulative[edge + 1] <= target) ++edge;
+      const double s = inverse_size_fraction(target - cumulative[edge], length[edge], h[edge], h[edge + 1]);
+      add_curve_point(id, chain[edge], chain[edge + 1], std::clamp(s, kMinEdgeParameter, 1 - kMinEdgeParameter),
+                      ends_are_points ? k % 2 : (k - 1) % 2);
+    }
+    if (ends_are_points && !closed) seed(corner_point(chain.back()));
+  }
+
+  void add_curve_point(int curve, int from, int to, double s, int label) {
+    const EdgeHandle e = edges_.canonical(from, to);
+    if (!e.is_valid()) throw InputError("points: curve " + std::to_string(curve) + " has no mesh edge " +
+                                        std::to_string(from) + "-" + std::to_string(to));
+    const HalfedgeHandle h = mesh_.halfedge_handle(e, 0);
+    GeneratedPoint p;
+    p.kind = PointKind::curve;
+    p.edge = e;
+    p.t = t0_.model_vertex(mesh_.from_vertex_handle(h)) == from ? s : 1 - s;
+    const Vec3 a = mesh_.point(mesh_.from_vertex_handle(h)), b = mesh_.point(mesh_.to_vertex_handle(h));
+    p.position = a + p.t * (b - a);
+    p.curve = curve;
+    p.label = label;
+    set_.points.push_back(p);
+    seed(static_cast<int>(set_.points.size()) - 1);
+    ++report_.curve_points;
+  }
+
+  // --- spawning ---
+
+  // Faces around a corner or curve point, on every sheet, with the point's
+  // barycentric coordinates there.
+  template <class F>
+  void for_each_face_of_curve_point(const GeneratedPoint& p, F&& f) const {
+    if (p.kind == PointKind::corner) {
+      t0_.for_each_copy(p.vertex, [&](VertexHandle c) {
+        for (auto face : mesh_.vf_range(c)) {
+          Vec3 b(0, 0, 0);
+          int k = 0;
+          for (auto v : face.vertices()) b[k++] = v == c ? 1 : 0;
+          f(FaceHandle(face), b);
+        }
+      });
+      return;
+    }
+    const HalfedgeHandle h = mesh_.halfedge_handle(p.edge, 0);
+    const int from = t0_.model_vertex(mesh_.from_vertex_handle(h)), to = t0_.model_vertex(mesh_.to_vertex_handle(h));
+    for (EdgeHandle e : edges_.sheets(from, to))
+      for (int side = 0; side < 2; ++side) {
+        const FaceHandle face = mesh_.face_handle(mesh_.halfedge_handle(e, side));
+        if (!face.is_valid()) continue;
+        Vec3 b(0, 0, 0);
+        int k = 0;
+        for (auto v : mesh_.fv_range(face)) {
+          const int m = t0_.model_vertex(v);
+          b[k++] = m == from ? 1 - p.t : m == to ? p.t : 0;
+        }
+        f(face, b);
+      }
+  }
+
+  void index_curve_point(int i) {
+    const GeneratedPoint& p = set_.points[i];
+    std::vector<int> surfaces;
+    for_each_face_of_curve_point(p, [&](FaceHandle f, const Vec3&) {
+      const int s = t0_.surface(f);
+      if (std::find(surfaces.begin(), surfaces.end(), s) == surfaces.end()) surfaces.push_back(s);
+    });
+    for (int s : surfaces) trees_.at(s).insert(PointEntry(box_tree::box_point(p.position), i));
+  }
+
+  std::vector<Spawn> spawns_of(int i) const {
+    const GeneratedPoint& p = set_.points[i];
+    std::vector<Spawn> spawns;
+    if (p.kind == PointKind::surface) {
+      const Cross c = cross_at_point(cross_, p.face, p.bary);
+      for (const Vec3& d : {c.first, c.second, -c.first, -c.second}) spawns.push_back({p.face, p.bary, d});
+      return spawns;
+    }
+    for_each_face_of_curve_point(p, [&](FaceHandle f, const Vec3& b) {
+      const Cross c = cross_at_point(cross_, f, b);
+      for (const Vec3& d : {c.first, c.second, -c.first, -c.second}) {
+        if (enters_face(p, f, d)) spawns.push_back({f, b, d});
+        else ++report_.skipped_directions;
+      }
+    });
+    return spawns;
+  }
+
+  // Whether direction d (tangent to face f) leaves a curve or corner point
+  // into f without running along a curve.
+  bool enters_face(const GeneratedPoint& p, FaceHandle f, const Vec3& d) const {
+    const auto h = face_halfedges(mesh_, f);
+    if (p.kind == PointKind::curve) {
+      const HalfedgeHandle ref = mesh_.halfedge_handle(p.edge, 0);
+      const Vec3 t = (mesh_.point(mesh_.to_vertex_handle(ref)) - mesh_.point(mesh_.from_vertex_handle(ref))).normalized();
+      if (std::fabs(OpenMesh::dot(d, t)) > kAlongCurve) return false;
+      // Into the face: towards the face's vertex off the curve edge.
+      for (int k = 0; k < 3; ++k) {
+        const int m = t0_.model_vertex(mesh_.to_vertex_handle(h[k]));
+        const int from = t0_.model_vertex(mesh_.from_vertex_handle(ref)), to = t0_.model_vertex(mesh_.to_vertex_handle(ref));
+        if (m == from || m == to) continue;
+        const Vec3 w = mesh_.point(mesh_.to_vertex_handle(h[k])) - p.position;
+        return OpenMesh::dot(d, w - OpenMesh::dot(w, t) * t) > 0;
+      }
+      return false;
+    }
+    // A corner: d inside the face's wedge, away from the curves at it.
+    for (int k = 0; k < 3; ++k) {
+      const VertexHandle c = mesh_.to_vertex_handle(h[k]);
+      if (t0_.model_vertex(c) != t0_.model_vertex(p.vertex)) continue;
+      const HalfedgeHandle out = h[(k + 1) % 3], in = h[k];  // c -> next, previous -> c
+      const Vec3 e1 = mesh_.point(mesh_.to_vertex_handle(out)) - mesh_.point(c);
+      const Vec3 e2 = mesh_.point(mesh_.from_vertex_handle(in)) - mesh_.point(c);
+      const Vec3 n = OpenMesh::cross(e1, e2);
+      const double a = OpenMesh::dot(OpenMesh::cross(d, e2), n), b = OpenMesh::dot(OpenMesh::cross(e1, d), n);
+      if (a < 0 || b < 0) return false;
+      if (is_feature(t0_, mesh_.edge_handle(out)) && OpenMesh::cross(e1.normalized(), d).norm() < kNearCurveSine)
+        return false;
+      if (is_feature(t0_, mesh_.edge_handle(in)) && OpenMesh::cross(e2.normalized(), d).norm() < kNearCurveSine)
+        return false;
+      return true;
+    }
+    return false;
+  }
+
+  // --- the candidate and its filter (section 3.2.2) ---
+
+  // The index of the accepted point, or -1.
+  int try_candidate(int parent, const Spawn& s) {
+    const GeneratedPoint& from = set_.points[parent];
+    const double h = size_.size_at(s.face, s.bary);
+    ++report_.candidates;
+    const WalkResult w = walk(t0_, s.face, from.position, s.direction, h, options_.max_walk_triangles);
+    report_.walk_triangles += w.triangles;
+    if (w.status == WalkStatus::left_surface) return ++report_.rejected_left_surface, -1;
+    if (w.status == WalkStatus::failed) return ++report_.rejected_walk, -1;
+    GeneratedPoint p;
+    p.kind = PointKind::surface;
+    p.face = w.face;
+    p.bary = w.bary;
+    p.position = point_on_face(mesh_, w.face, w.bary);
+    p.surface = t0_.surface(w.face);
+    p.label = 1 - from.label;
+    p.parent = parent;
+    if (excluded(p)) return ++report_.rejected_exclusion, -1;
+    const int index = static_cast<int>(set_.points.size());
+    set_.points.push_back(p);
+    trees_.at(p.surface).insert(PointEntry(box_tree::box_point(p.position), index));
+    ++report_.surface_points;
+    return index;
+  }
+
+  // An existing point of p's surface within alpha h(p) of p in the
+  // L-infinity norm of p's frame (cross first, second, face normal).
+  bool excluded(const GeneratedPoint& p) const {
+    const Cross c = cross_at_point(cross_, p.face, p.bary);
+    const Vec3 n = Triangle(mesh_, p.face).n;
+    const double r = options_.alpha * size_.size_at(p.face, p.bary);
+    const double reach = r * std::sqrt(3.0);  // the frame's cube of half side r fits in this box
+    const Vec3 lo = p.position - Vec3(reach, reach, reach), hi = p.position + Vec3(reach, reach, reach);
+    const PointTree& tree = trees_.at(p.surface);
+    for (auto it = tree.qbegin(bgi::intersects(box_tree::Box(box_tree::box_point(lo), box_tree::box_point(hi))));
+         it != tree.qend(); ++it) {
+      const Vec3 d = set_.points[it->second].position - p.position;
+      if (std::fabs(OpenMesh::dot(d, c.first)) < r && std::fabs(OpenMesh::dot(d, c.second)) < r &&
+          std::fabs(OpenMesh::dot(d, n)) < r)
+        return true;
+    }
+    return false;
+  }
+
+  // Four times the points the exclusion squares can pack on the area.
+  long long automatic_limit() const {
+    double bound = 0;
+    for (auto f : mesh_.faces()) {
+      if (f.deleted()) continue;
+      double h = HUGE_VAL;
+      for (auto v : f.vertices()) h = std::min(h, size_.at(v));
+      const double r = options_.alpha * h;
+      bound += 4 * mesh_.calc_face_area(f) / (r * r);
+    }
+    return static_cast<long long>(std::min(bound, 1e15)) + set_.num_curve_points + 16;
+  }
+
+  const Model& t0_;
+  const TriMesh& mesh_;
+  const CrossField& cross_;
+  const SizeField& size_;
+  const PointOptions& options_;
+  PointReport& report_;
+  CurveEdges edges_;
+  std::vector<PointTree> trees_;  // per surface: its surface points and the curve points on it
+  std::vector<int> corner_index_;  // per model vertex: its corner point or -1
+  std::vector<int> seeds_;         // curve points in curve order (corners once)
+  std::vector<char> seeded_;       // per point: in seeds_
+  PointSet set_;
+};
+
+}  // namespace
+
+Vec3 point_on_face(const TriMesh& mesh, FaceHandle f, const Vec3& bary) {
+  const auto h = face_halfedges(mesh, f);
+  return bary[0] * mesh.point(mesh.to_vertex_handle(h[0])) + bary[1] * mesh.point(mesh.to_vertex_handle(h[1])) +
+         bary[2] * mesh.point(mesh.to_vertex_handle(h[2]));
+}
+
+Cross cross_at_point(const CrossField& cross, FaceHandle f, const Vec3& bary) {
+  // cross_at's k-th coordinate belongs to the from-vertex of the k-th
+  // halfedge, which is the (k - 1)-th vertex in circulator order.
+  return cross.cross_at(f, Vec3(bary[2], bary[0], bary[1]));
+}
+
+PointSet generate_points(const Model& t0, const CrossField& cross, const SizeField& size, const PointOptions& options,
+                         PointReport* report) {
+  if (!(options.alpha > 0) || !(options.alpha <= 2))
+    throw InputError("points: alpha must be in (0, 2], not " + std::to_string(options.alpha));
+  if (options.max_walk_triangles < 1) throw InputError("points: max_walk_triangles must be at least 1");
+  if (options.max_points < 0) throw InputError("points: max_points must not be negative");
+  if (t0.mesh.n_faces() == 0) throw InputError("points: the model has no faces");
+  if (size.sizes().size() != t0.mesh.n_vertices() || cross.directions().size() != t0.mesh.n_vertices())
+    throw InputError("points: the fields do not belong to the model");
+  PointReport local;
+  PointReport& r = report ? *report : local;
+  r = PointReport();
+  return Front(t0, cross, size, options, r).run();
+}
+
+}  // namespace lq
