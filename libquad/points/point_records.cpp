@@ -123,7 +123,7 @@ PointSet points_from_records(const std::vector<std::string>& records, const Mode
       p.position = point_on_face(mesh, p.face, p.bary);
       p.surface = t0.surface(p.face);
       p.label = label(w[6], where);
-      p.parent = index(w[7], static_cast<long long>(set.points.size()), "earlier point", where);
+      p.parent = w[7] == "-1" ? -1 : index(w[7], static_cast<long long>(set.points.size()), "earlier point", where);
     } else {
       throw InputError(where + ": unknown point kind '" + w[1] + "'");
     }

@@ -91,12 +91,13 @@ WalkResult walk(const Model& model, FaceHandle f, const Vec3& p, const Vec3& d, 
   const Vec3 m = OpenMesh::cross(d, tri.n);  // normal of the cutting plane
   if (!(tri.area2 > 0) || !(m.norm() > 0.5)) return result;
   Vec3 q = p, u = d;
+  int entered = -1;  // the vertex opposite the edge the walk came in through: never left through again
   for (result.triangles = 1; result.triangles <= max_triangles; ++result.triangles) {
     const Vec3 beta = tri.bary(q), delta = tri.bary_change(u);
     double s_exit = HUGE_VAL;
     int exit = -1;
     for (int k = 0; k < 3; ++k) {
-      if (!(delta[k] < 0)) continue;
+      if (!(delta[k] < 0) || k == entered) continue;
       const double s = std::max(-beta[k] / delta[k], 0.0);
       if (s < s_exit) s_exit = s, exit = k;
     }
@@ -120,6 +121,7 @@ WalkResult walk(const Model& model, FaceHandle f, const Vec3& p, const Vec3& d, 
     on_edge[exit] = 0;
     q = tri.at(clamp_bary(on_edge));
     const HalfedgeHandle entry = mesh.opposite_halfedge_handle(crossed);
+    const Vec3 previous = u;
     f = mesh.face_handle(entry);
     tri = Triangle(mesh, f);
     // The section's direction in the new triangle: along plane x plane,
@@ -127,9 +129,18 @@ WalkResult walk(const Model& model, FaceHandle f, const Vec3& p, const Vec3& d, 
     u = OpenMesh::cross(m, tri.n);
     const Vec3 inward = OpenMesh::cross(tri.n, mesh.point(mesh.to_vertex_handle(entry)) -
                                                    mesh.point(mesh.from_vertex_handle(entry)));
-    const double l = u.norm(), side = OpenMesh::dot(u, inward);
-    if (!(tri.area2 > 0) || !(l > 1e-9) || !(std::fabs(side) > 1e-12 * l * inward.norm())) return result;
-    u = side > 0 ? u / l : -u / l;
+    const double l = u.norm();
+    if (!(tri.area2 > 0) || !(l > 1e-9)) return result;
+    u /= l;
+    // A section along the crossed edge itself (a walk along a mesh edge)
+    // keeps going the way it went.
+    double side = OpenMesh::dot(u, inward);
+    if (!(std::fabs(side) > 1e-9 * inward.norm())) side = OpenMesh::dot(u, previous);
+    if (!(std::fabs(side) > 1e-9)) return result;
+    if (side < 0) u = -u;
+    const auto h = face_halfedges(mesh, f);
+    for (int k = 0; k < 3; ++k)
+      if (h[(k + 2) % 3] == entry) entered = k;
   }
   result.triangles = max_triangles;
   return result;
@@ -154,6 +165,7 @@ class Front {
     sample_curves();
     set_.num_curve_points = static_cast<int>(set_.points.size());
     for (int i = 0; i < set_.num_curve_points; ++i) index_curve_point(i);
+    seed_closed_components();
     const long long limit = options_.max_points > 0 ? options_.max_points : automatic_limit();
     // The FIFO queue: every point is pushed once, when accepted, so the
     // points array is the queue and `head` its front.
@@ -275,6 +287,48 @@ class Front {
     set_.points.push_back(p);
     seed(static_cast<int>(set_.points.size()) - 1);
     ++report_.curve_points;
+  }
+
+  // A part of a surface that no curve or boundary touches (a sphere, a
+  // torus) has no curve point to start from: it gets one seed point, label
+  // 0 and no parent, at the centroid of its largest triangle.
+  void seed_closed_components() {
+    std::vector<char> seen(mesh_.n_faces(), 0);
+    std::vector<FaceHandle> stack;
+    for (auto start : mesh_.faces()) {
+      if (start.deleted() || seen[start.idx()]) continue;
+      bool touches_feature = false;
+      FaceHandle largest = start;
+      double largest_area = -1;
+      seen[start.idx()] = 1;
+      stack.assign(1, start);
+      while (!stack.empty()) {  // each face is pushed once
+        const FaceHandle f = stack.back();
+        stack.pop_back();
+        const double area = mesh_.calc_face_area(f);
+        if (area > largest_area) largest_area = area, largest = f;
+        for (auto h : mesh_.fh_range(f)) {
+          if (is_feature(t0_, h.edge())) {
+            touches_feature = true;
+            continue;
+          }
+          const FaceHandle g = h.opp().face();
+          if (g.is_valid() && !seen[g.idx()]) seen[g.idx()] = 1, stack.push_back(g);
+        }
+      }
+      if (touches_feature || !(largest_area > 0)) continue;
+      GeneratedPoint p;
+      p.kind = PointKind::surface;
+      p.face = largest;
+      p.bary = Vec3(1, 1, 1) / 3;
+      p.position = point_on_face(mesh_, p.face, p.bary);
+      p.surface = t0_.surface(p.face);
+      const int index = static_cast<int>(set_.points.size());
+      set_.points.push_back(p);
+      trees_.at(p.surface).insert(PointEntry(box_tree::box_point(p.position), index));
+      seed(index);
+      ++report_.surface_points, ++report_.seed_points;
+    }
   }
 
   // --- spawning ---

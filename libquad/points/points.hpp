@@ -37,7 +37,8 @@ struct GeneratedPoint {
   int surface = -1;     // surface id; -1 for corner and curve points
   int curve = -1;       // curve id of a curve point; -1 otherwise
   int label = 0;        // bipartite label 0/1
-  int parent = -1;      // index of the point that spawned it; -1 for corner and curve points
+  int parent = -1;      // index of the point that spawned it; -1 for corner and curve points and for
+                        // the seed of a closed part of a surface that no curve touches (a sphere)
 };
 
 // Curve points (corners first, then each curve in order, model-vertex chain
@@ -65,7 +66,8 @@ struct PointOptions {
 struct PointReport {
   int corner_points = 0;
   int curve_points = 0;    // on curve edges (corners not counted)
-  int surface_points = 0;
+  int surface_points = 0;  // seeds included
+  int seed_points = 0;     // surface points without a parent (closed parts without curves)
   int candidates = 0;               // spawned directions that were walked
   int skipped_directions = 0;       // at curve points: along the curve or out of the surface
   int rejected_exclusion = 0;       // too close to an existing point
@@ -95,7 +97,7 @@ Vec3 point_on_face(const TriMesh& mesh, FaceHandle f, const Vec3& bary);
 //   point corner V L            corner at model vertex V, label L
 //   point curve A B T L         on the curve edge of model vertices A, B at A + T (B - A)
 //   point surface F B0 B1 B2 L P  in face F at barycentric B0 B1 B2 (circulator
-//                               order), label L, spawned by point number P
+//                               order), label L, spawned by point number P (-1: a seed)
 std::vector<std::string> point_records(const PointSet& points, const Model& t0);
 // The points of the "point" records among `records` (others are skipped);
 // throws InputError("<name>: line N: <cause>") for a malformed record.

@@ -81,8 +81,10 @@ inline void check_on_t0(const Model& model, const PointSet& set, double tol) {
       for (auto v : mesh.fv_range(p.face)) x += p.bary[k++] * mesh.point(v);
       const bool inside = p.bary[0] >= 0 && p.bary[1] >= 0 && p.bary[2] >= 0 &&
                           std::fabs(p.bary[0] + p.bary[1] + p.bary[2] - 1) < 1e-12;
-      bad += inside && (x - p.position).norm() <= tol && p.surface == model.surface(p.face) && p.parent >= 0 &&
-                     p.parent < static_cast<int>(i) && p.label == 1 - set.points[p.parent].label
+      const bool seed = p.parent == -1 && p.label == 0;
+      bad += inside && (x - p.position).norm() <= tol && p.surface == model.surface(p.face) &&
+                     (seed || (p.parent >= 0 && p.parent < static_cast<int>(i) &&
+                               p.label == 1 - set.points[p.parent].label))
                  ? 0
                  : 1;
     }

@@ -70,3 +70,113 @@ TEST_CASE("square, axis field, uniform h: a checkerboard grid", "[points]") {
   SECTION("h across the T0 triangles") { check_square_grid(17, 0.1, 10); }
   SECTION("coarse T0, walks over several triangles") { check_square_grid(3, 1.0 / 12, 12); }
 }
+
+namespace {
+
+struct Case {
+  const char* name;
+  MeshSoup soup;
+  double h;
+};
+
+}  // namespace
+
+TEST_CASE("curved and non-manifold shapes: on T0, even curves, corners, exclusion", "[points]") {
+  const Case cases[] = {
+      {"box", shapes::box(Vec3(0, 0, 0), Vec3(1, 2, 3), 6), 0.13},
+      {"cylinder", shapes::cylinder(1, 2, 24, 8), 0.2},
+      {"sphere", shapes::sphere(1, 8), 0.15},
+      {"torus", shapes::torus(2, 0.7, 32, 12), 0.2},
+      {"disk", shapes::disk(8), 0.1},
+      {"two_boxes", shapes::two_boxes(5), 0.11},
+  };
+  for (const Case& c : cases) {
+    INFO(c.name);
+    const Model model = classified(c.soup);
+    const CrossField cross = compute_cross_field(model);
+    SizeOptions options;
+    options.size = c.h;
+    const SizeField size = compute_size_field(model, options);
+    PointReport report;
+    const PointSet set = generate_points(model, cross, size, {}, &report);
+    CHECK(report.surface_points > 0);
+    CHECK(report.corner_points + report.curve_points == set.num_curve_points);
+    CHECK(report.surface_points + set.num_curve_points == static_cast<int>(set.points.size()));
+    CHECK(report.candidates == report.surface_points - report.seed_points + report.rejected_exclusion + report.rejected_left_surface +
+                                   report.rejected_walk);
+    CHECK(report.rejected_walk == 0);
+    CHECK(report.mean_walk_triangles() >= 1);
+    test::check_on_t0(model, set, 1e-12 * test::diagonal(model));
+    test::check_curves_and_corners(model, set);
+    CHECK(test::check_exclusion(model, cross, size, set, PointOptions().alpha) > 0);
+    // Every surface gets points.
+    std::vector<int> per_surface(model.num_surfaces, 0);
+    for (const GeneratedPoint& p : set.points)
+      if (p.kind == PointKind::surface) ++per_surface.at(p.surface);
+    CHECK(*std::min_element(per_surface.begin(), per_surface.end()) > 0);
+
+    // Records: the same points, bit for bit.
+    const std::vector<std::string> records = point_records(set, model);
+    REQUIRE(records.size() == set.points.size());
+    const PointSet back = points_from_records(records, model, "records");
+    REQUIRE(back.points.size() == set.points.size());
+    CHECK(back.num_curve_points == set.num_curve_points);
+    int differ = 0;
+    for (std::size_t i = 0; i < set.points.size(); ++i) {
+      const GeneratedPoint &a = set.points[i], &b = back.points[i];
+      differ += a.kind == b.kind && a.position == b.position && a.vertex == b.vertex && a.edge == b.edge &&
+                        a.t == b.t && a.face == b.face && a.bary == b.bary && a.surface == b.surface &&
+                        a.curve == b.curve && a.label == b.label && a.parent == b.parent
+                    ? 0
+                    : 1;
+    }
+    CHECK(differ == 0);
+    CHECK(point_records(back, model) == records);
+  }
+}
+
+TEST_CASE("two_boxes: the shared square's curves are sampled once for all three sheets", "[points]") {
+  const Model model = classified(shapes::two_boxes(4));
+  const CrossField cross = compute_cross_field(model);
+  const SizeField size = uniform(model, 0.1);
+  const PointSet set = generate_points(model, cross, size);
+  // 20 curves of length 1 (12 + 12 edges of two cubes, 4 shared): 10
+  // segments each, 12 corners (the 16 cube corners, 4 shared).
+  CHECK(model.curves.size() == 20);
+  int corners = 0, on_curves = 0;
+  for (const GeneratedPoint& p : set.points) corners += p.kind == PointKind::corner, on_curves += p.kind == PointKind::curve;
+  CHECK(corners == 12);
+  CHECK(on_curves == 20 * 9);
+  // The shared square (x = 1) is one surface bounded by the 4 non-manifold curves: its points form a 9 x 9 grid.
+  int on_shared = 0;
+  for (const GeneratedPoint& p : set.points)
+    if (p.kind == PointKind::surface && std::fabs(p.position[0] - 1) < 1e-12) ++on_shared;
+  CHECK(on_shared == 81);
+}
+
+TEST_CASE("point records: malformed lines are input errors", "[points]") {
+  const Model model = classified(shapes::square(4));
+  const CrossField cross = compute_cross_field(model);
+  const PointSet set = generate_points(model, cross, uniform(model, 0.25));
+  std::vector<std::string> records = point_records(set, model);
+  records.insert(records.begin(), "size 0 0.25");  // other records are skipped
+  CHECK(points_from_records(records, model, "ok").points.size() == set.points.size());
+  for (const char* bad :
+       {"point", "point vertex 0 1", "point corner 0", "point corner 99 0", "point corner 0 2",
+        "point curve 0 1 0 0", "point curve 0 1 1.5 0", "point curve 0 7 0.5 0", "point curve 0 1 x 0",
+        "point surface 0 0.5 0.5 0 0", "point surface 99 0.5 0.5 0 0 0", "point surface 0 0.5 0.6 0 0 0",
+        "point surface 0 0.5 0.5 0 0 999", "point surface 0 -0.5 1.5 0 0 0"}) {
+    INFO(bad);
+    std::vector<std::string> lines = records;
+    lines.emplace_back(bad);
+    CHECK_THROWS_AS(points_from_records(lines, model, "bad"), InputError);
+  }
+  // A curve point after the surface points.
+  std::vector<std::string> late = records;
+  late.push_back(records[1]);
+  CHECK_THROWS_AS(points_from_records(late, model, "late"), InputError);
+  CHECK(without_point_records(records) == std::vector<std::string>{"size 0 0.25"});
+  PointOptions wrong;
+  wrong.alpha = 0;
+  CHECK_THROWS_AS(generate_points(model, cross, uniform(model, 0.25), wrong), InputError);
+}
