@@ -1,0 +1,129 @@
+// quad-points IN -o OUT: the curve and surface points of the quad mesh with
+// their parents and bipartite labels, as sidecar records (paper, section 3).
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "field/field_records.hpp"
+#include "io/model_io.hpp"
+#include "pipeline/cli.hpp"
+#include "pipeline/pipeline.hpp"
+#include "points/points.hpp"
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+bool has_record(const std::vector<std::string>& records, const std::string& keyword) {
+  for (const std::string& line : records)
+    if (line.compare(0, keyword.size() + 1, keyword + " ") == 0) return true;
+  return false;
+}
+
+// The points as an ASCII PLY point cloud, label 0 red and label 1 blue (the
+// OBJ writer's label colours), with the label and kind as properties.
+std::string cloud_ply(const lq::PointSet& set) {
+  std::ostringstream out;
+  out << "ply\nformat ascii 1.0\ncomment quad-points: label 0 red, label 1 blue; kind 0 corner, 1 curve, 2 surface\n"
+      << "element vertex " << set.points.size()
+      << "\nproperty double x\nproperty double y\nproperty double z\n"
+         "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty int label\nproperty int kind\n"
+         "end_header\n";
+  char line[160];
+  for (const lq::GeneratedPoint& p : set.points) {
+    const bool one = p.label == 1;
+    std::snprintf(line, sizeof line, "%.17g %.17g %.17g %s %d %d\n", p.position[0], p.position[1], p.position[2],
+                  one ? "40 90 230" : "230 60 40", p.label, static_cast<int>(p.kind));
+    out << line;
+  }
+  return out.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return lq::cli::run("quad-points", [&] {
+    std::vector<lq::cli::Flag> flags = lq::cli::common_and_size_flags();
+    flags.push_back({"--alpha", "A", "exclusion: no two points closer than A h in the cross frame (default 0.7)"});
+    flags.push_back({"--cloud", "FILE.ply", "write the points as a PLY point cloud, labels as two colours"});
+    lq::cli::CommandLine cmd("quad-points", "[IN] [-o OUT] [options]", flags);
+    if (!cmd.parse(argc, argv)) return 0;
+    const auto start = std::chrono::steady_clock::now();
+
+    lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());
+    const double t_read = seconds_since(start);
+    auto mark = std::chrono::steady_clock::now();
+    lq::ClassifyOptions classify;
+    classify.angle = cmd.number("--angle", classify.angle);
+    if (!model.classified) lq::classify_stage(model, classify);
+    lq::compact(model);
+    const double t_classify = seconds_since(mark);
+
+    // The fields quad-field wrote, else computed here with the size flags.
+    mark = std::chrono::steady_clock::now();
+    const std::string name = cmd.input() == "-" ? "stdin" : cmd.input();
+    const bool have_cross = has_record(model.stage_records, "cross");
+    const bool have_size = has_record(model.stage_records, "size");
+    const lq::CrossField cross = have_cross ? lq::cross_field_from_records(model.stage_records, model, name)
+                                            : lq::compute_cross_field(model);
+    lq::SizeOptions size_options;
+    size_options.size = cmd.number("--size", 0);
+    size_options.size_rel = cmd.number("--size-rel", size_options.size_rel);
+    size_options.quads = cmd.integer("--quads", 0);
+    const bool size_requested = cmd.has("--size") || cmd.has("--size-rel") || cmd.has("--quads");
+    const bool read_size = have_size && !size_requested;
+    const lq::SizeField size = read_size ? lq::size_field_from_records(model.stage_records, model, name)
+                                         : lq::compute_size_field(model, size_options);
+    if (!have_cross || !read_size) {  // the next stages read the fields from the records too
+      std::vector<std::string> records = lq::without_field_records(model.stage_records);
+      for (const std::string& r : lq::cross_field_records(cross, model)) records.push_back(r);
+      for (const std::string& r : lq::size_field_records(size, model)) records.push_back(r);
+      model.stage_records = std::move(records);
+    }
+    const double t_field = seconds_since(mark);
+
+    lq::PointOptions options;
+    options.alpha = cmd.number("--alpha", options.alpha);
+    lq::PointReport report;
+    mark = std::chrono::steady_clock::now();
+    const lq::PointSet points = lq::generate_points(model, cross, size, options, &report);
+    const double t_points = seconds_since(mark);
+
+    std::vector<std::string> records = lq::without_point_records(model.stage_records);
+    for (const std::string& r : lq::point_records(points, model)) records.push_back(r);
+    model.stage_records = std::move(records);
+
+    mark = std::chrono::steady_clock::now();
+    lq::cli::write_output(cmd, model);
+    if (cmd.has("--cloud")) lq::write_text_file(cmd.text("--cloud"), cloud_ply(points));
+    const double t_write = seconds_since(mark);
+
+    const double rate = t_points > 0 ? report.surface_points / t_points : 0;
+    if (cmd.has("-v"))
+      std::cerr << "quad-points: " << report.corner_points << " corners, " << report.curve_points << " curve points, "
+                << report.surface_points << " surface points of " << report.candidates << " candidates ("
+                << report.rejected_exclusion << " too close, " << report.rejected_left_surface << " off the surface, "
+                << report.rejected_walk << " failed walks), " << report.mean_walk_triangles()
+                << " triangles per walk; points " << t_points << " s (" << rate << " points/s)\n";
+    if (cmd.has("--stats")) {
+      std::ostringstream json;
+      json << "{\n  \"input\": {\"vertices\": " << model.num_model_vertices << ", \"triangles\": " << model.mesh.n_faces()
+           << ", \"surfaces\": " << model.num_surfaces << ", \"curves\": " << model.curves.size() << "},\n"
+           << "  \"points\": {\"corner_points\": " << report.corner_points << ", \"curve_points\": "
+           << report.curve_points << ", \"surface_points\": " << report.surface_points << ", \"seed_points\": "
+           << report.seed_points << ", \"candidates\": " << report.candidates << ", \"skipped_directions\": "
+           << report.skipped_directions << ", \"rejected_exclusion\": " << report.rejected_exclusion
+           << ", \"rejected_left_surface\": " << report.rejected_left_surface << ", \"rejected_walk\": "
+           << report.rejected_walk << ", \"mean_walk_triangles\": " << report.mean_walk_triangles()
+           << ", \"surface_points_per_s\": " << rate << "},\n"
+           << "  \"time_s\": {\"read\": " << t_read << ", \"classify\": " << t_classify << ", \"field\": " << t_field
+           << ", \"points\": " << t_points << ", \"write\": " << t_write << ", \"total\": " << seconds_since(start)
+           << "}\n}\n";
+      lq::write_text_file(cmd.text("--stats"), json.str());
+    }
+    return 0;
+  });
+}
