@@ -74,6 +74,7 @@ class Smoother {
   void fix_flat_quads();
   void untangle();
   void rotate_edges();
+  void split_low_quads();
 
   // Positions and projection hints, to revert a whole pass.
   struct Snapshot {
@@ -217,6 +218,7 @@ class Smoother {
   }
   bool hexagon_of(HalfedgeHandle shared, std::array<VertexHandle, 6>& ring) const;
   bool try_hexagon_fix(VertexHandle v, HalfedgeHandle shared);
+  bool try_inner_quad_split(FaceHandle f);
   bool try_rotate_edge(HalfedgeHandle shared);
 
   QuadModel& quads_;
@@ -551,6 +553,56 @@ bool Smoother::try_hexagon_fix(VertexHandle v, HalfedgeHandle shared) {
   return false;
 }
 
+// A quad Q = (q0, q1, q2, q3) that no vertex move can make valid (flat at a
+// curve vertex between two curve edges, its other sides curves too, so that
+// no hexagon fix applies) is replaced by five quads: an inner quad
+// (P0, P1, P2, P3), Pi joined to qi, and the four quads (qi, qi+1, Pi+1, Pi).
+// Q's sides stay as they are (curves and their labels kept), and every qi gets
+// one more quad edge, so a straight vertex gets two quads. Pi takes the label
+// opposite to qi's. Undone unless the minimum sj of the region increases.
+bool Smoother::try_inner_quad_split(FaceHandle f) {
+  const int surface = quads_.surface(f);
+  if (!projector_.has_surface(surface)) return false;
+  const Quad q = quad(f);
+  const double before = face_sj(f);
+  const Vec3 centre = centroid(f);
+  std::array<VertexHandle, 4> P;
+  for (int i = 0; i < 4; ++i) {
+    P[i] = quads_.add_vertex(centre + 0.5 * (mesh_.point(q[i]) - centre));
+    if (quads_.label(q[i]) != kNone) quads_.set_label(P[i], 1 - quads_.label(q[i]));
+  }
+  std::vector<Quad> split = {Quad{P[0], P[1], P[2], P[3]}};
+  for (int i = 0; i < 4; ++i) split.push_back(Quad{q[i], q[(i + 1) % 4], P[(i + 1) % 4], P[i]});
+  const std::vector<FaceHandle> added = replace_faces({f}, split, surface);
+  auto drop_new_vertices = [&] {
+    for (VertexHandle v : P) mesh_.delete_vertex(v, false);
+  };
+  if (added.empty()) {
+    drop_new_vertices();
+    return false;
+  }
+  for (VertexHandle v : P) quads_.set_point(v, projector_.onto_surface(mesh_.point(v), surface, hint(v)));
+  constexpr int kRounds = 3;
+  for (int round = 0; round < kRounds; ++round)
+    for (VertexHandle v : P) optimize_vertex(v);
+  for (FaceHandle g : added) set_reference_normal(g);
+  if (local_min_sj(added) > before) return true;
+  if (replace_faces(added, {q}, surface).empty()) return true;  // kept: Q does not fit back
+  drop_new_vertices();
+  return false;
+}
+
+// The last resort for quads still below the floor (flat ones, whose sj is 0
+// up to rounding, included): the inner-quad split.
+void Smoother::split_low_quads() {
+  update_reference_normals();
+  std::vector<FaceHandle> low;
+  for (auto f : mesh_.faces())
+    if (face_sj(f) < options_.sj_floor) low.push_back(f);
+  for (FaceHandle f : low)
+    if (!mesh_.status(f).deleted() && face_sj(f) < options_.sj_floor) report_.inner_splits += try_inner_quad_split(f);
+}
+
 // The quads Q and N on either side of `shared` form a hexagon H0..H5 (H0 the
 // end of shared, Q = H0..H3, N = H3, H4, H5, H0). Its other two splits into
 // two quads, along H1-H4 or H2-H5, keep every edge joining opposite labels
@@ -679,6 +731,7 @@ void smooth_quads(QuadModel& quads, const Model& t0, const SmoothOptions& option
     smoother.untangle();
     smoother.rotate_edges();
     smoother.untangle();
+    smoother.split_low_quads();
   }
   smoother.update_reference_normals();
   r.sj_min_after = smoother.global_min_sj();

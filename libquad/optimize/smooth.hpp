@@ -22,6 +22,7 @@ struct SmoothReport {
   int passes_reverted = 0;      // further passes that lowered the minimum sj
   int vertices_untangled = 0;   // optimisation moves accepted by the untangling step
   int edges_rotated = 0;        // quad pairs re-split along another hexagon diagonal
+  int inner_splits = 0;         // quads still below sj_floor at the end split into five (an inner quad)
   int inverted_after = 0;       // quads still with sj <= 0 at the end
   double sj_min_before = 0, sj_min_after = 0;
 };

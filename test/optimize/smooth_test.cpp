@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "core/shapes.hpp"
 #include "optimize/smooth.hpp"
+#include "quad/quad_pair.hpp"
 #include "quality/quality.hpp"
 #include "quality/triangle_tree.hpp"
 
@@ -296,5 +297,94 @@ TEST_CASE("an inverted quad pair is re-split along another hexagon diagonal", "[
       CHECK(b == 4);
     }
   }
+  CHECK(curve_edges == 6);
+}
+
+namespace {
+
+// The flat quads that pairing cannot avoid: C1 = (0, 0) and C2 = (2, 0) are
+// corners, S = (1, 0) a curve Steiner point between them, and the quad
+// (C1, S, C2, X) has every side on a curve, so no vertex move and no hexagon
+// fix can give S a second quad. The sides are curves 0 (C1-S-C2), 1 (C2-X)
+// and 2 (X-C1); C1, C2 and X are corners.
+int triangle_side(const Vec3& m) {
+  if (std::abs(m[1]) < 1e-9) return 0;
+  return m[0] > 1 ? 1 : 2;
+}
+const std::vector<Vec3> kTriangle = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(1, 1.5, 0)};
+
+}  // namespace
+
+TEST_CASE("a quad flat at a Steiner point between curves gets an inner quad", "[smooth]") {
+  MeshSoup soup;
+  soup.points = {kTriangle[0], Vec3(1, 0, 0), kTriangle[1], kTriangle[2]};
+  soup.add_face({0, 1, 2, 3});
+  QuadModel quads = build_model<PolyMesh>(soup);
+  mark(quads, triangle_side, kTriangle);
+  // Bipartite labels as pairing gives them.
+  for (auto v : quads.mesh.vertices()) quads.set_label(v, v.idx() % 2);
+  REQUIRE(std::abs(min_sj(quads)) < 1e-12);
+  MeshSoup triangle;
+  triangle.points = kTriangle;
+  triangle.add_face({0, 1, 2});
+  Model t0 = build_model<TriMesh>(triangle);
+  mark(t0, triangle_side, kTriangle);
+
+  SmoothReport report;
+  smooth_quads(quads, t0, {}, &report);
+
+  CHECK(report.flat_boundary_fixed == 0);  // no neighbour to form a hexagon with
+  CHECK(report.inner_splits == 1);
+  CHECK(all_quad(quads));
+  CHECK(quads.mesh.n_faces() == 5);
+  CHECK(quads.mesh.n_vertices() == 8);
+  CHECK(min_sj(quads) > 0.2);
+  CHECK(report.inverted_after == 0);
+  // Curves, corners and labels kept: 2 + 1 + 1 curve edges, S has two quads.
+  int curve_edges = 0;
+  for (auto e : quads.mesh.edges()) {
+    curve_edges += quads.is_curve(e);
+    CHECK(quads.label(e.v0()) != quads.label(e.v1()));
+  }
+  CHECK(curve_edges == 4);
+  for (auto v : quads.mesh.vertices()) {
+    if (quads.is_corner(v)) CHECK(quads.mesh.point(v) == kTriangle[quads.corner(v)]);
+    if (quads.mesh.point(v) == Vec3(1, 0, 0)) CHECK(quads.mesh.valence(v) == 3);
+  }
+}
+
+TEST_CASE("pairing a triangle whose three sides are one-edge curves smooths to valid quads", "[smooth]") {
+  // Each side is odd: three Steiner points, and the two quads of the hexagon
+  // are each flat at one of them.
+  MeshSoup triangle;
+  triangle.points = kTriangle;
+  triangle.add_face({0, 1, 2});
+  Model t0 = build_model<TriMesh>(triangle);
+  for (auto f : t0.mesh.faces()) t0.mesh.property(t0.f_surface, f) = 0;
+  t0.num_surfaces = 1;
+  for (auto e : t0.mesh.edges()) {
+    const int side = triangle_side((t0.mesh.point(e.v0()) + t0.mesh.point(e.v1())) / 2);
+    t0.mesh.property(t0.e_curve, e) = side;
+  }
+  for (auto v : t0.mesh.vertices()) t0.set_corner(v, v.idx());
+  update_curves(t0);
+  t0.classified = true;
+  Model tri = t0;
+  PairReport pair;
+  QuadModel quads = pair_triangles(tri, {}, &pair);
+  REQUIRE(pair.curve_steiner_points == 3);
+  REQUIRE(quads.mesh.n_faces() == 2);
+  REQUIRE(min_sj(quads) < 1e-12);
+
+  SmoothReport report;
+  smooth_quads(quads, t0, {}, &report);
+
+  CHECK(report.inner_splits == 2);
+  CHECK(all_quad(quads));
+  CHECK(quads.mesh.n_faces() == 10);
+  CHECK(min_sj(quads) > 0.2);
+  CHECK(report.inverted_after == 0);
+  int curve_edges = 0;
+  for (auto e : quads.mesh.edges()) curve_edges += quads.is_curve(e);
   CHECK(curve_edges == 6);
 }
