@@ -20,8 +20,9 @@ using PointTree = bgi::rtree<PointEntry, bgi::quadratic<16>>;
 // A curve point stays this far (in edge parameter) from the edge's ends: the
 // remesher splits the edge there, and a split at an end would be a zero edge.
 constexpr double kMinEdgeParameter = 1e-6;
-// A direction within 45 degrees of a curve's tangent runs along the curve.
-constexpr double kAlongCurve = 0.70710678118654752;
+// A direction within 45 degrees of a curve's tangent runs along the curve; one
+// within 45 degrees of the way back to the parent leads back onto it.
+constexpr double kCos45 = 0.70710678118654752;
 // At a corner, a direction closer than 10 degrees (its sine) to a curve edge
 // runs along the curve.
 constexpr double kNearCurveSine = 0.17364817766693035;
@@ -171,9 +172,11 @@ class Front {
     // points array is the queue and `head` its front.
     std::vector<int> queue = seeds_;
     queue.reserve(queue.size() + static_cast<std::size_t>(std::min<long long>(limit, 1 << 24)));
+    std::vector<Spawn> spawns;
     for (std::size_t head = 0; head < queue.size(); ++head) {
       const int i = queue[head];
-      for (const Spawn& s : spawns_of(i)) {
+      spawns_of(i, spawns);
+      for (const Spawn& s : spawns) {
         const int accepted = try_candidate(i, s);
         if (accepted < 0) continue;
         if (report_.surface_points > limit)
@@ -374,13 +377,20 @@ class Front {
     for (int s : surfaces) trees_.at(s).insert(PointEntry(box_tree::box_point(p.position), i));
   }
 
-  std::vector<Spawn> spawns_of(int i) const {
+  void spawns_of(int i, std::vector<Spawn>& spawns) const {
     const GeneratedPoint& p = set_.points[i];
-    std::vector<Spawn> spawns;
+    spawns.clear();
     if (p.kind == PointKind::surface) {
       const Cross c = cross_at_point(cross_, p.face, p.bary);
-      for (const Vec3& d : {c.first, c.second, -c.first, -c.second}) spawns.push_back({p.face, p.bary, d});
-      return spawns;
+      // The direction back to the parent leads onto the parent: not walked.
+      Vec3 back(0, 0, 0);
+      if (p.parent >= 0) back = set_.points[p.parent].position - p.position;
+      const double back_norm = back.norm();
+      for (const Vec3& d : {c.first, c.second, -c.first, -c.second}) {
+        if (OpenMesh::dot(d, back) > kCos45 * back_norm) ++report_.skipped_directions;
+        else spawns.push_back({p.face, p.bary, d});
+      }
+      return;
     }
     for_each_face_of_curve_point(p, [&](FaceHandle f, const Vec3& b) {
       const Cross c = cross_at_point(cross_, f, b);
@@ -389,7 +399,6 @@ class Front {
         else ++report_.skipped_directions;
       }
     });
-    return spawns;
   }
 
   // Whether direction d (tangent to face f) leaves a curve or corner point
@@ -399,7 +408,7 @@ class Front {
     if (p.kind == PointKind::curve) {
       const HalfedgeHandle ref = mesh_.halfedge_handle(p.edge, 0);
       const Vec3 t = (mesh_.point(mesh_.to_vertex_handle(ref)) - mesh_.point(mesh_.from_vertex_handle(ref))).normalized();
-      if (std::fabs(OpenMesh::dot(d, t)) > kAlongCurve) return false;
+      if (std::fabs(OpenMesh::dot(d, t)) > kCos45) return false;
       // Into the face: towards the face's vertex off the curve edge.
       for (int k = 0; k < 3; ++k) {
         const int m = t0_.model_vertex(mesh_.to_vertex_handle(h[k]));
@@ -460,19 +469,20 @@ class Front {
   // L-infinity norm of p's frame (cross first, second, face normal).
   bool excluded(const GeneratedPoint& p) const {
     const Cross c = cross_at_point(cross_, p.face, p.bary);
-    const Vec3 n = Triangle(mesh_, p.face).n;
+    const Vec3& n = cross_.face_crosses(p.face).n;
     const double r = options_.alpha * size_.size_at(p.face, p.bary);
-    const double reach = r * std::sqrt(3.0);  // the frame's cube of half side r fits in this box
-    const Vec3 lo = p.position - Vec3(reach, reach, reach), hi = p.position + Vec3(reach, reach, reach);
-    const PointTree& tree = trees_.at(p.surface);
-    for (auto it = tree.qbegin(bgi::intersects(box_tree::Box(box_tree::box_point(lo), box_tree::box_point(hi))));
-         it != tree.qend(); ++it) {
-      const Vec3 d = set_.points[it->second].position - p.position;
-      if (std::fabs(OpenMesh::dot(d, c.first)) < r && std::fabs(OpenMesh::dot(d, c.second)) < r &&
-          std::fabs(OpenMesh::dot(d, n)) < r)
-        return true;
-    }
-    return false;
+    Vec3 reach;  // the axis-aligned box of the frame's cube of half side r
+    for (int k = 0; k < 3; ++k) reach[k] = r * (std::fabs(c.first[k]) + std::fabs(c.second[k]) + std::fabs(n[k]));
+    const box_tree::Box box(box_tree::box_point(p.position - reach), box_tree::box_point(p.position + reach));
+    bool inside = false;
+    auto in_cube = [&](const PointEntry& e) {
+      const Vec3 d = set_.points[e.second].position - p.position;
+      return std::fabs(OpenMesh::dot(d, c.first)) < r && std::fabs(OpenMesh::dot(d, c.second)) < r &&
+             std::fabs(OpenMesh::dot(d, n)) < r;
+    };
+    trees_.at(p.surface).query(bgi::intersects(box) && bgi::satisfies(in_cube),
+                               boost::make_function_output_iterator([&](const PointEntry&) { inside = true; }));
+    return inside;
   }
 
   // Four times the points the exclusion squares can pack on the area.

@@ -69,7 +69,7 @@ struct PointReport {
   int surface_points = 0;  // seeds included
   int seed_points = 0;     // surface points without a parent (closed parts without curves)
   int candidates = 0;               // spawned directions that were walked
-  int skipped_directions = 0;       // at curve points: along the curve or out of the surface
+  int skipped_directions = 0;       // not walked: along a curve, out of the surface, back to the parent
   int rejected_exclusion = 0;       // too close to an existing point
   int rejected_left_surface = 0;    // the walk reached a curve or a boundary first
   int rejected_walk = 0;            // degenerate geometry or too many triangles
