@@ -1,0 +1,82 @@
+// Local operations of the continuous remesher (paper, section 4.1): each one
+// keeps the model a valid classified mesh. New faces take all face properties
+// (f:surface and any other) of the face they were cut from; new edges get
+// e:curve of the edge they were cut from, or none inside a face; new vertices
+// are fresh model vertices (with one copy per sheet on a non-manifold curve).
+// Deleted elements stay until lq::compact.
+#pragma once
+
+#include <functional>
+
+#include "core/model.hpp"
+
+namespace lq {
+
+// An open boundary edge or a curve edge: never swapped, split only by curve points.
+inline bool is_feature_edge(const Model& model, EdgeHandle e) {
+  return model.is_curve(e) || model.mesh.is_boundary(e);
+}
+
+// Splits triangle f at the point with barycentric coordinates `bary` of its
+// vertices in circulator order (1 -> 3 triangles). Returns the new vertex.
+VertexHandle split_face_at(Model& model, FaceHandle f, const Vec3& bary);
+
+// Splits the edge of h at from(h) + t (to(h) - from(h)), t in (0, 1), on every
+// sheet when it is a curve edge shared by several sheets. Returns the new vertex
+// on h's sheet.
+VertexHandle split_edge_at(Model& model, HalfedgeHandle h, double t);
+
+// How a vertex is allowed to move when it is removed.
+enum class VertexRole {
+  fixed,    // a corner, or a vertex where feature edges meet other than as one curve: never removed
+  curve,    // on exactly one curve (or one open boundary): removed only along it
+  surface,  // no feature edge around it (one copy): removed onto any neighbour
+};
+VertexRole vertex_role(const Model& model, VertexHandle v);
+
+struct CollapseOptions {
+  // Every triangle that changes keeps its normal within this many degrees of
+  // its normal before: no flip, no sudden turn.
+  double max_normal_change = 40.0;
+  // ... and within this many degrees of its reference normal (the T0 normal
+  // under it), so that turns cannot add up over many collapses. Only with a
+  // reference (see collapse_vertex).
+  double max_reference_angle = 50.0;
+  // Two neighbouring triangles across a non-feature edge must keep their
+  // normals within this many degrees, unless they were already further apart
+  // (then they must not get worse): no fold.
+  double max_fold_angle = 90.0;
+  // A changed triangle has shape quality 4 sqrt(3) area / sum of squared edge
+  // lengths (1 equilateral, 0 degenerate) at least this.
+  double min_quality = 0.01;
+  // The removed vertex lies within this distance of the triangles that replace
+  // it (0: no limit). An absolute length.
+  double max_distance = 0;
+};
+
+// The reference normal (unit) of a face, or a zero vector for none.
+using ReferenceNormal = std::function<Vec3(FaceHandle)>;
+
+// Removes v (with every copy on other sheets) by collapsing one of its edges
+// onto a neighbour: any neighbour for a surface vertex, one of its two curve
+// neighbours for a curve vertex (the same one on every sheet), never a fixed
+// vertex. Each candidate must pass OpenMesh's topological test and the checks
+// of `options` on every sheet; the one whose worst changed triangle has the
+// best shape wins. Returns false (and changes nothing) when none passes.
+bool collapse_vertex(Model& model, VertexHandle v, const CollapseOptions& options = {},
+                     const ReferenceNormal& reference = {});
+
+struct SwapCheck {
+  // The two triangles after the swap keep their normals within this many
+  // degrees of the mean normal before (the surface keeps its shape) ...
+  double max_normal_change = 20.0;
+  // ... and of their reference normals (only with a reference).
+  double max_reference_angle = 50.0;
+  double min_quality = 0.01;  // shape quality of both new triangles, as in CollapseOptions
+};
+
+// Whether the non-feature edge e can be swapped: topologically (OpenMesh's
+// test, both triangles on one surface) and geometrically by `check`.
+bool swap_ok(const Model& model, EdgeHandle e, const SwapCheck& check = {}, const ReferenceNormal& reference = {});
+
+}  // namespace lq

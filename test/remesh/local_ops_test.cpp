@@ -1,0 +1,189 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "core/shapes.hpp"
+#include "remesh/local_ops.hpp"
+#include "remesh_checks.hpp"
+
+using namespace lq;
+using lq::remesh_test::classified;
+
+namespace {
+
+struct Counts {
+  int model_vertices, vertices, edges, faces;
+};
+
+// Live elements, after compaction.
+Counts counts(Model& model) {
+  compact(model);
+  update_curves(model);
+  return {model.num_model_vertices, int(model.mesh.n_vertices()), int(model.mesh.n_edges()),
+          int(model.mesh.n_faces())};
+}
+
+VertexHandle vertex_at(const Model& model, const Vec3& p) {
+  for (auto v : model.mesh.vertices())
+    if ((model.mesh.point(v) - p).norm() < 1e-12) return v;
+  return VertexHandle();
+}
+
+int curve_edges(const Model& model) {
+  int n = 0;
+  for (auto e : model.mesh.edges()) n += model.is_curve(e) ? 1 : 0;
+  return n;
+}
+
+int surfaces_unset(const Model& model) {
+  int n = 0;
+  for (auto f : model.mesh.faces()) n += model.surface(f) < 0 ? 1 : 0;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("a triangle split adds one vertex, two faces, three interior edges", "[remesh]") {
+  Model model = classified(shapes::square(2));  // 9 vertices, 16 edges, 8 faces
+  const int curves = curve_edges(model);
+  const VertexHandle v = split_face_at(model, FaceHandle(0), Vec3(0.2, 0.3, 0.5));
+  for (auto e : model.mesh.ve_range(v)) CHECK_FALSE(model.is_curve(e));
+  const Counts c = counts(model);
+  CHECK(c.vertices == 10);
+  CHECK(c.faces == 10);
+  CHECK(c.edges == 19);
+  CHECK(curve_edges(model) == curves);
+  CHECK(surfaces_unset(model) == 0);
+}
+
+TEST_CASE("edge splits: interior edges inside the sheet, curve edges on their curve", "[remesh]") {
+  Model model = classified(shapes::square(2));
+  const int curves = curve_edges(model);
+  EdgeHandle interior, boundary;
+  for (auto e : model.mesh.edges()) {
+    if (model.is_curve(e) && !boundary.is_valid()) boundary = e;
+    if (!model.mesh.is_boundary(e) && !interior.is_valid()) interior = e;
+  }
+  const int curve_id = model.curve(boundary);
+  split_edge_at(model, model.mesh.halfedge_handle(interior, 0), 0.5);
+  split_edge_at(model, model.mesh.halfedge_handle(boundary, 0), 0.25);
+  const Counts c = counts(model);
+  CHECK(c.vertices == 11);
+  CHECK(c.faces == 8 + 2 + 1);
+  CHECK(c.edges == 16 + 3 + 2);
+  CHECK(curve_edges(model) == curves + 1);
+  CHECK(curve_edge_counts(model)[curve_id] == 3);
+  CHECK(surfaces_unset(model) == 0);
+}
+
+TEST_CASE("a non-manifold curve edge splits on its three sheets", "[remesh]") {
+  Model model = classified(shapes::two_boxes(2));
+  const int nonmanifold = count_nonmanifold_edges(model);
+  const auto before = surface_topology(model);
+  EdgeHandle shared;
+  for (auto e : model.mesh.edges())
+    if (model.is_curve(e) && (model.has_copies(e.v0()) && model.has_copies(e.v1()))) shared = e;
+  REQUIRE(shared.is_valid());
+  const int faces = int(model.mesh.n_faces());
+  const int model_vertices = model.num_model_vertices;
+  split_edge_at(model, model.mesh.halfedge_handle(shared, 0), 0.5);
+  const Counts c = counts(model);
+  CHECK(c.model_vertices == model_vertices + 1);
+  CHECK(c.faces == faces + 3);  // the three faces at the edge each split in two
+  CHECK(count_nonmanifold_edges(model) == nonmanifold + 1);
+  const auto after = surface_topology(model);
+  for (std::size_t i = 0; i < before.size(); ++i) CHECK(after[i].euler() == before[i].euler());
+}
+
+TEST_CASE("vertex roles: corners fixed, curve vertices on their curve, inner vertices free", "[remesh]") {
+  Model model = classified(shapes::square(2));
+  CHECK(vertex_role(model, vertex_at(model, Vec3(0, 0, 0))) == VertexRole::fixed);
+  CHECK(vertex_role(model, vertex_at(model, Vec3(0.5, 0, 0))) == VertexRole::curve);
+  CHECK(vertex_role(model, vertex_at(model, Vec3(0.5, 0.5, 0))) == VertexRole::surface);
+}
+
+TEST_CASE("collapses: an inner vertex onto a neighbour, a curve vertex along its curve, never a corner", "[remesh]") {
+  Model model = classified(shapes::square(2));
+  CHECK_FALSE(collapse_vertex(model, vertex_at(model, Vec3(0, 0, 0))));
+  REQUIRE(collapse_vertex(model, vertex_at(model, Vec3(0.5, 0.5, 0))));
+  Counts c = counts(model);
+  CHECK(c.vertices == 8);
+  CHECK(c.faces == 6);
+  CHECK(c.edges == 13);
+  const int curves = curve_edges(model);
+  REQUIRE(collapse_vertex(model, vertex_at(model, Vec3(0.5, 0, 0))));
+  c = counts(model);
+  CHECK(c.vertices == 7);
+  CHECK(c.faces == 5);
+  CHECK(c.edges == 11);
+  CHECK(curve_edges(model) == curves - 1);  // two curve edges became one
+  CHECK(model.curves.size() == 4);
+  for (const auto& s : surface_topology(model)) CHECK(s.euler() == 1);
+}
+
+TEST_CASE("a non-manifold curve vertex collapses on all its sheets at once", "[remesh]") {
+  Model model = classified(shapes::two_boxes(2));
+  const int nonmanifold = count_nonmanifold_edges(model);  // 4 curves of 2 edges
+  const auto before = surface_topology(model);
+  const VertexHandle v = vertex_at(model, Vec3(1, 0.5, 0));
+  REQUIRE(v.is_valid());
+  REQUIRE(model.has_copies(v));
+  REQUIRE(vertex_role(model, v) == VertexRole::curve);
+  const int model_vertices = model.num_model_vertices;
+  const int faces = int(model.mesh.n_faces());
+  REQUIRE(collapse_vertex(model, v));
+  const Counts c = counts(model);
+  CHECK(c.model_vertices == model_vertices - 1);
+  CHECK(c.faces == faces - 3);  // one face per sheet side at the edge
+  CHECK(count_nonmanifold_edges(model) == nonmanifold - 1);
+  const auto after = surface_topology(model);
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    CHECK(after[i].euler() == before[i].euler());
+    CHECK(after[i].boundary_loops == before[i].boundary_loops);
+  }
+}
+
+TEST_CASE("no collapse of the centre of a star: every choice would flip or flatten a triangle", "[remesh]") {
+  // A five-pointed star (tips at radius 1, inner corners at 0.3) fanned from its centre.
+  MeshSoup soup;
+  soup.points.push_back(Vec3(0, 0, 0));
+  for (int i = 0; i < 10; ++i) {
+    const double r = i % 2 ? 0.3 : 1.0, a = i * M_PI / 5;
+    soup.points.push_back(Vec3(r * std::cos(a), r * std::sin(a), 0));
+  }
+  for (int i = 0; i < 10; ++i) {
+    const int f[3] = {0, 1 + i, 1 + (i + 1) % 10};
+    soup.add_face(f, 3);
+  }
+  Model model = classified(soup);
+  const VertexHandle centre = vertex_at(model, Vec3(0, 0, 0));
+  REQUIRE(vertex_role(model, centre) == VertexRole::surface);
+  CHECK_FALSE(collapse_vertex(model, centre));
+  CHECK(counts(model).faces == 10);
+  // A regular decagon instead: the centre goes.
+  Model convex = classified([] {
+    MeshSoup s;
+    s.points.push_back(Vec3(0, 0, 0));
+    for (int i = 0; i < 10; ++i) s.points.push_back(Vec3(std::cos(i * M_PI / 5), std::sin(i * M_PI / 5), 0));
+    for (int i = 0; i < 10; ++i) {
+      const int f[3] = {0, 1 + i, 1 + (i + 1) % 10};
+      s.add_face(f, 3);
+    }
+    return s;
+  }());
+  CHECK(collapse_vertex(convex, vertex_at(convex, Vec3(0, 0, 0))));
+  CHECK(counts(convex).faces == 8);
+}
+
+TEST_CASE("swaps: never a curve edge, an interior diagonal of a flat square yes", "[remesh]") {
+  Model model = classified(shapes::square(2));
+  int curve_ok = 0, interior_ok = 0;
+  for (auto e : model.mesh.edges()) {
+    if (model.is_curve(e)) curve_ok += swap_ok(model, e) ? 1 : 0;
+    else interior_ok += swap_ok(model, e) ? 1 : 0;
+  }
+  CHECK(curve_ok == 0);
+  // The 4 cell diagonals, and the 4 edges from the centre to the side midpoints,
+  // whose two triangles make a parallelogram (all diagonals are parallel).
+  CHECK(interior_ok == 8);
+}
