@@ -16,6 +16,9 @@ namespace lq {
 namespace {
 
 constexpr int kNone = QuadModel::kNone;
+// A quad whose sj is this close to 0 is flat or degenerate up to rounding: it
+// counts as inverted, so that no move can collapse a quad onto a line.
+constexpr double kFlatSj = 1e-6;
 using Quad = std::array<VertexHandle, 4>;
 
 // Verdict's quad scaled Jacobian (quality/quality.hpp), but with the principal
@@ -176,7 +179,7 @@ class Smoother {
     }
     void add(const std::array<Vec3, 4>& p, const Vec3& reference) {
       const double sj = oriented_scaled_jacobian(p, reference);
-      if (sj <= 0) (oriented_scaled_jacobian(p, Vec3(0, 0, 0)) <= 0 ? inverted : folded)++;
+      if (sj <= kFlatSj) (oriented_scaled_jacobian(p, Vec3(0, 0, 0)) <= kFlatSj ? inverted : folded)++;
       min_sj = std::min(min_sj, sj);
     }
   };
@@ -292,8 +295,8 @@ bool Smoother::laplacian_target(VertexHandle v, const Mobility& m, Vec3& target)
   return true;
 }
 
-// The sj rule: no quad may end at sj <= 0, and the local minimum may only drop
-// when it stays above the floor. A tangled neighbourhood (minimum <= 0) accepts
+// The sj rule: no quad may end flat or inverted, and the local minimum may only drop
+// when it stays above the floor. A tangled neighbourhood (one flat or inverted) accepts
 // any move that makes it less tangled.
 bool Smoother::try_move(VertexHandle v, const Mobility& m, const Vec3& p, const std::vector<FaceHandle>& faces,
                         const Tangle& before) {
@@ -301,8 +304,8 @@ bool Smoother::try_move(VertexHandle v, const Mobility& m, const Vec3& p, const 
   const int old_hint = hint(v);
   quads_.set_point(v, project(v, m, p));
   const Tangle after = tangle(faces);
-  const bool accept = before.min_sj <= 0 ? after.better_than(before)
-                                         : after.min_sj > 0 && (after.min_sj >= before.min_sj || after.min_sj >= options_.sj_floor);
+  const bool accept = before.min_sj <= kFlatSj ? after.better_than(before)
+                                               : after.min_sj > kFlatSj && (after.min_sj >= before.min_sj || after.min_sj >= options_.sj_floor);
   if (!accept) {
     quads_.set_point(v, old_point);
     hint(v) = old_hint;
