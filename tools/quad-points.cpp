@@ -47,7 +47,7 @@ std::string cloud_ply(const lq::PointSet& set) {
 int main(int argc, char** argv) {
   return lq::cli::run("quad-points", [&] {
     std::vector<lq::cli::Flag> flags = lq::cli::common_and_size_flags();
-    flags.push_back({"--alpha", "A", "exclusion: no two points closer than A h in the cross frame (default 0.7)"});
+    flags.push_back({"--alpha", "A", "exclusion: no two points closer than A h in the cross frame (default 0.75)"});
     flags.push_back({"--cloud", "FILE.ply", "write the points as a PLY point cloud, labels as two colours"});
     lq::cli::CommandLine cmd("quad-points", "[IN] [-o OUT] [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;

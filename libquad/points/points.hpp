@@ -51,10 +51,13 @@ struct PointSet {
 struct PointOptions {
   // A candidate is rejected when an existing point of its surface lies within
   // alpha * h of it in the L-infinity norm of the candidate's cross frame
-  // (first, second, normal). 0.7 keeps the axis neighbours at distance h and
-  // the diagonal ones (L-infinity distance h too) and rejects the near
-  // duplicates two fronts make where they meet (docs/algorithms/points.md).
-  double alpha = 0.7;
+  // (first, second, normal). Grid neighbours (axis and diagonal) are at
+  // L-infinity distance h, so any alpha < 1 keeps a regular grid; where two
+  // fronts meet, a small alpha keeps near duplicates (short edges) and a
+  // large one leaves holes. 0.75 measured best on the dev models
+  // (docs/algorithms/points.md): 0.7% of the points closer than 0.75 h to
+  // their nearest neighbour (4% at 0.7), 87% of the ideal density.
+  double alpha = 0.75;
   // Triangles one walk may visit before the candidate is given up.
   int max_walk_triangles = 10000;
   // Accepted surface points at most: 0 derives a bound from the area and the
