@@ -14,7 +14,9 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 int main(int argc, char** argv) {
   return lq::cli::run("quadmesh", [&] {
-    std::vector<lq::cli::Flag> flags = lq::cli::common_and_size_flags();
+    std::vector<lq::cli::Flag> flags = lq::cli::common_and_size_field_flags();
+    flags.push_back({"--method", "M", "frontal (default: field, points, remesh, pair) or direct (pair T0 refined uniformly)"});
+    flags.push_back({"--alpha", "A", "exclusion square of a point: A times h (default 0.7)"});
     flags.push_back({"--seed", "S", "seed of the random labels (default 1)"});
     flags.push_back({"--iterations", "N", "smoothing passes (default 1)"});
     lq::cli::CommandLine cmd("quadmesh", "IN -o OUT [options]", flags);
@@ -22,14 +24,18 @@ int main(int argc, char** argv) {
     if (cmd.positional().empty()) throw lq::cli::UsageError("no input file (see --help)");
 
     lq::PipelineOptions options;
+    const std::string method = cmd.text("--method", "frontal");
+    if (method != "frontal" && method != "direct") throw lq::cli::UsageError("--method: frontal or direct, not " + method);
+    options.method = method == "direct" ? lq::Method::direct : lq::Method::frontal;
     options.classify.angle = cmd.number("--angle", options.classify.angle);
-    options.size = lq::size_request(cmd);
+    options.points.alpha = cmd.number("--alpha", options.points.alpha);
     options.pair.seed = static_cast<unsigned>(cmd.integer("--seed", static_cast<int>(options.pair.seed)));
     options.smooth.iterations = cmd.integer("--iterations", options.smooth.iterations);
 
     lq::Stats stats;
     auto start = std::chrono::steady_clock::now();
     lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());
+    options.size = lq::size_options(cmd, model);
     stats.time.push_back({"read", seconds_since(start)});
     const bool measure = cmd.has("--stats") || cmd.has("-v");
     const lq::Model input = measure ? model : lq::Model{};

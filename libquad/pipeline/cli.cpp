@@ -115,6 +115,18 @@ std::vector<Flag> common_and_size_flags() {
   return flags;
 }
 
+std::vector<Flag> common_and_size_field_flags() {
+  std::vector<Flag> flags = common_and_size_flags();
+  flags.push_back({"--size-field", "FILE", "prescribed size per vertex: 'size V H' records or one number a line"});
+  flags.push_back({"--size-min", "H", "no size below H"});
+  flags.push_back({"--size-max", "H", "no size above H"});
+  flags.push_back({"--gradation", "G", "neighbouring sizes differ by at most a factor G (default 1.3, 0: off)"});
+  flags.push_back({"--points-per-turn", "N", "points per full turn of curvature (default 16)"});
+  flags.push_back({"--no-curvature", "", "do not adapt the size to the curvature"});
+  flags.push_back({"--no-small-features", "", "do not adapt the size to thin walls and short curves"});
+  return flags;
+}
+
 int run(const std::string& tool, const std::function<int()>& body) {
   try {
     return body();

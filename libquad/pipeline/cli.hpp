@@ -52,6 +52,8 @@ class CommandLine {
 std::vector<Flag> common_flags();
 // Common flags plus the size request: --size, --size-rel, --quads.
 std::vector<Flag> common_and_size_flags();
+// The size request plus the size field's adaptations and clamps.
+std::vector<Flag> common_and_size_field_flags();
 
 // Reads the tool's input model ("-" = stdin) with the --weld-tol flag and
 // prints the repairs on stderr unless -q.

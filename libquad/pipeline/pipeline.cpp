@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "field/field_records.hpp"
 #include "pipeline/cli.hpp"
 #include "remesh/flip.hpp"
 #include "remesh/refine.hpp"
@@ -54,13 +55,28 @@ double surface_area(const TriMesh& mesh) {
 double SizeRequest::resolve(const Model& model) const {
   if (size < 0 || size_rel < 0 || quads < 0) throw InputError("the requested size must be positive");
   if (size > 0) return size;
-  if (size_rel > 0) return size_rel * bbox_diagonal(model.mesh);
   if (quads > 0) return std::sqrt(surface_area(model.mesh) / quads);
+  if (size_rel > 0) return size_rel * bbox_diagonal(model.mesh);
   return 0;
 }
 
 SizeRequest size_request(const cli::CommandLine& cmd) {
   return {cmd.number("--size", 0), cmd.number("--size-rel", 0), cmd.integer("--quads", 0)};
+}
+
+SizeOptions size_options(const cli::CommandLine& cmd, const Model& model) {
+  SizeOptions size;
+  size.size = cmd.number("--size", 0);
+  size.size_rel = cmd.number("--size-rel", size.size_rel);
+  size.quads = cmd.integer("--quads", 0);
+  size.size_min = cmd.number("--size-min", 0);
+  size.size_max = cmd.number("--size-max", 0);
+  size.gradation = cmd.number("--gradation", size.gradation);
+  size.points_per_turn = cmd.integer("--points-per-turn", size.points_per_turn);
+  size.curvature = !cmd.has("--no-curvature");
+  size.small_features = !cmd.has("--no-small-features");
+  if (cmd.has("--size-field")) size.prescribed = read_size_file(cmd.text("--size-field"), model);
+  return size;
 }
 
 ClassifyReport classify_stage(Model& model, const ClassifyOptions& options) {
@@ -69,8 +85,33 @@ ClassifyReport classify_stage(Model& model, const ClassifyOptions& options) {
   return report;
 }
 
+Fields field_stage(Model& model, const SizeOptions& size, const CrossFieldOptions& cross) {
+  Fields fields{compute_cross_field(model, cross), compute_size_field(model, size)};
+  std::vector<std::string> records = without_field_records(model.stage_records);
+  for (auto&& more : {cross_field_records(fields.cross, model), size_field_records(fields.size, model)})
+    records.insert(records.end(), more.begin(), more.end());
+  model.stage_records = std::move(records);
+  return fields;
+}
+
+PointSet points_stage(Model& model, const Fields& fields, const PointOptions& options, PointReport* report) {
+  PointSet points = generate_points(model, fields.cross, fields.size, options, report);
+  std::vector<std::string> records = without_point_records(model.stage_records);
+  const std::vector<std::string> more = point_records(points, model);
+  records.insert(records.end(), more.begin(), more.end());
+  model.stage_records = std::move(records);
+  return points;
+}
+
+RemeshReport remesh_stage(Model& model, const PointSet& points, const RemeshOptions& options) {
+  return remesh_to_points(model, points, options).report;
+}
+
 QuadModel pair_stage(Model& model, const SizeRequest& size, const PairOptions& options, PairReport* report) {
   if (!model.classified) classify_stage(model, ClassifyOptions{});
+  bool labeled = true;
+  for (auto v : model.mesh.vertices()) labeled = labeled && model.label(v) != Model::kNone;
+  if (labeled) return pair_triangles(model, options, report);
   // Pairing turns two triangles into a quad whose edges are triangle edges:
   // edges up to 4h/3 give quads of edge length about h.
   RefineOptions refine;
@@ -125,14 +166,31 @@ QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats
   stats.time.push_back({"classify", watch.lap()});
 
   model = handoff(model);
-  PairReport pair;
-  QuadModel quads = pair_stage(model, options.size, options.pair, &pair);
-  stats.steiner_points = pair.steiner_points + pair.curve_steiner_points;
+  const Model t0 = model;
+  SizeRequest uniform;  // the direct method only: the frontal one pairs T1 as it is
+  if (options.method == Method::frontal) {
+    const Fields fields = field_stage(model, options.size, options.cross);
+    stats.singularities = static_cast<int>(fields.cross.singularities().size());
+    stats.time.push_back({"field", watch.lap()});
+
+    model = handoff(model);
+    const PointSet points = points_stage(model, fields, options.points, &stats.points);
+    stats.time.push_back({"points", watch.lap()});
+
+    model = handoff(model);
+    stats.remesh = remesh_stage(model, points, options.remesh);
+    stats.time.push_back({"remesh", watch.lap()});
+    model = handoff(model);
+  } else {
+    uniform = {options.size.size, options.size.size_rel, options.size.quads};
+  }
+
+  QuadModel quads = pair_stage(model, uniform, options.pair, &stats.pair);
+  stats.steiner_points = stats.pair.steiner_points + stats.pair.curve_steiner_points;
   stats.time.push_back({"quad", watch.lap()});
 
   quads = handoff(quads);
-  const Model reference = reference_surface(quads);
-  smooth_quads(quads, reference, options.smooth);
+  smooth_quads(quads, t0, options.smooth);
   compact(quads);
   stats.time.push_back({"optimize", watch.lap()});
 
@@ -160,6 +218,16 @@ std::string stats_json(const Stats& s) {
       << ", \"nonmanifold_edges\": " << c.nonmanifold_edges << ", \"boundary_loops\": " << c.boundary_loops
       << ", \"bbox_diagonal\": " << s.bbox_diagonal << "},\n  \"output\": {\"vertices\": " << s.output_vertices << ", \"quads\": " << s.quads
       << ", \"non_quads\": " << s.non_quads << ", \"steiner_points\": " << s.steiner_points << "},\n";
+  // Per-stage figures beyond the contract's keys.
+  const PointReport& p = s.points;
+  const RemeshReport& r = s.remesh;
+  out << "  \"stages\": {\"singularities\": " << s.singularities << ", \"curve_points\": "
+      << p.corner_points + p.curve_points << ", \"surface_points\": " << p.surface_points
+      << ", \"candidates\": " << p.candidates << ", \"rejected\": "
+      << p.rejected_exclusion + p.rejected_left_surface + p.rejected_walk
+      << ", \"mean_walk_triangles\": " << p.mean_walk_triangles() << ", \"originals\": " << r.originals
+      << ", \"originals_removed\": " << r.originals_removed << ", \"removed_fraction\": " << r.removed_fraction()
+      << ", \"label_flips\": " << s.pair.label_flips << "},\n";
   if (s.has_quality) out << "  \"quality\": {" << quality_json_fields(s.quality) << "},\n";
   // Every stage key is present; stages this build does not run count 0 s.
   out << "  \"time_s\": {";

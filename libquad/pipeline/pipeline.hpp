@@ -8,14 +8,19 @@
 #include <vector>
 
 #include "classify/classify.hpp"
+#include "field/cross_field.hpp"
+#include "field/size_field.hpp"
 #include "io/model_io.hpp"
 #include "optimize/smooth.hpp"
+#include "points/points.hpp"
 #include "quad/quad_pair.hpp"
 #include "quality/quality.hpp"
+#include "remesh/remesh.hpp"
 
 namespace lq {
 
-// The requested edge length: the first of size, size_rel, quads that is set.
+// The requested uniform edge length: the first of size, quads, size_rel that
+// is set (the order of SizeOptions).
 struct SizeRequest {
   double size = 0;      // absolute edge length
   double size_rel = 0;  // fraction of the bounding-box diagonal
@@ -28,12 +33,26 @@ struct SizeRequest {
 namespace cli {
 class CommandLine;
 }
-// The request of the --size, --size-rel and --quads flags.
+// The request of the --size, --size-rel and --quads flags (unset ones 0).
 SizeRequest size_request(const cli::CommandLine& cmd);
+// The size field options of the size flags (--size, --size-rel (default 0.01),
+// --quads, --size-min, --size-max, --gradation, --points-per-turn,
+// --no-curvature, --no-small-features, --size-field); the prescribed field
+// file is read against `model`.
+SizeOptions size_options(const cli::CommandLine& cmd, const Model& model);
+
+enum class Method {
+  frontal,  // the paper: field, frontal points, continuous remesh, pairing of T1
+  direct,   // pairing of T0 refined uniformly to the base size: no field, no points
+};
 
 struct PipelineOptions {
+  Method method = Method::frontal;
   ClassifyOptions classify;
-  SizeRequest size;
+  SizeOptions size;  // the direct method uses its uniform base size only
+  CrossFieldOptions cross;
+  PointOptions points;
+  RemeshOptions remesh;
   PairOptions pair;
   SmoothOptions smooth;
 };
@@ -46,6 +65,11 @@ struct Stats {
   int input_vertices = 0, input_triangles = 0;
   double bbox_diagonal = 0;
   ClassifyReport classification;
+  // Stages (the frontal method).
+  int singularities = 0;
+  PointReport points;
+  RemeshReport remesh;
+  PairReport pair;
   // Output.
   int output_vertices = 0, quads = 0, non_quads = 0, steiner_points = 0;
   QualityReport quality;
@@ -57,17 +81,32 @@ struct Stats {
 // Stage steps. Each takes the model the previous stage handed over.
 // classify: classifies the model unless a sidecar already did.
 ClassifyReport classify_stage(Model& model, const ClassifyOptions& options);
-// quad-pair: refines to the requested size (uniform edge splits: the input is
-// left as it is where already finer), swaps edges towards Delaunay inside the
-// surfaces, then labels and pairs.
+// quad-field: the cross-field and the size field, appended to the model's
+// stage records (replacing earlier field records).
+struct Fields {
+  CrossField cross;
+  SizeField size;
+};
+Fields field_stage(Model& model, const SizeOptions& size, const CrossFieldOptions& cross = {});
+// quad-points: the points of the fields, appended to the stage records.
+PointSet points_stage(Model& model, const Fields& fields, const PointOptions& options = {},
+                      PointReport* report = nullptr);
+// quad-remesh: T0 with its point records becomes T1 (labels on every vertex).
+RemeshReport remesh_stage(Model& model, const PointSet& points, const RemeshOptions& options = {});
+// quad-pair: a model labeled on every vertex (a remeshed T1) is paired as it
+// is. Otherwise (the direct method) it is refined to the requested size
+// (uniform edge splits: left as it is where already finer), its edges are
+// swapped towards Delaunay inside the surfaces, then it is labeled and paired.
 QuadModel pair_stage(Model& model, const SizeRequest& size, const PairOptions& options,
                      PairReport* report = nullptr);
 // The reference surface quad-smooth projects onto when no T0 is given: the
 // quads split along their shorter diagonal (for a paired T1, the same surface).
 Model reference_surface(const QuadModel& quads);
 
-// Classify, pair, smooth, with a handoff between stages; fills stats (times,
-// counts) but not the quality, which the caller measures when it wants it.
+// Classify, then field, points, remesh (the frontal method), pair, smooth
+// (projected onto the classified T0), with a handoff between stages; fills
+// stats (times, counts) but not the quality, which the caller measures when it
+// wants it.
 QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats);
 
 // The stats JSON of DESIGN.md.

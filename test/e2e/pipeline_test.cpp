@@ -181,16 +181,8 @@ TEST_CASE("dev models mesh to valid all-quad meshes", "[e2e][dev]") {
   }
 }
 
-TEST_CASE("piped stages give the mesh of quadmesh", "[e2e][pipe]") {
-  const std::string dir = temp_dir();
-  const std::string bin = LQ_BIN_DIR;
-  const std::string model = LQ_SOURCE_DIR "/models/two_blocks.msh";
-  REQUIRE(shell(bin + "/quadmesh " + model + " -o " + dir + "/one.obj -q") == 0);
-  REQUIRE(shell(bin + "/quad-classify " + model + " -q | " + bin + "/quad-pair -q | " + bin +
-                "/quad-smooth -q > " + dir + "/piped.obj") == 0);
-  // The single-process output has its records beside it (one.lq); the pipe's are inline.
-  const QuadModel one = read_model<PolyMesh>(dir + "/one.obj");
-  const QuadModel piped = read_model<PolyMesh>(dir + "/piped.obj");
+// The same vertices and faces, in the same order.
+void check_same_mesh(const QuadModel& one, const QuadModel& piped) {
   REQUIRE(one.mesh.n_vertices() == piped.mesh.n_vertices());
   REQUIRE(one.mesh.n_faces() == piped.mesh.n_faces());
   for (auto v : one.mesh.vertices()) CHECK(one.mesh.point(v) == piped.mesh.point(VertexHandle(v.idx())));
@@ -200,6 +192,28 @@ TEST_CASE("piped stages give the mesh of quadmesh", "[e2e][pipe]") {
   for (auto f : piped.mesh.faces())
     for (auto v : f.vertices()) b.push_back(piped.model_vertex(v));
   CHECK(a == b);
+}
+
+TEST_CASE("piped stages give the mesh of quadmesh", "[e2e][pipe]") {
+  const std::string dir = temp_dir();
+  const std::string bin = LQ_BIN_DIR;
+  const std::string model = LQ_SOURCE_DIR "/models/two_blocks.msh";
+  // quad-smooth projects onto the classified T0, as quadmesh does.
+  REQUIRE(shell(bin + "/quad-classify " + model + " -q -o " + dir + "/t0.obj") == 0);
+  SECTION("frontal") {
+    REQUIRE(shell(bin + "/quadmesh " + model + " -o " + dir + "/one.obj -q") == 0);
+    REQUIRE(shell(bin + "/quad-field " + dir + "/t0.obj -q | " + bin + "/quad-points -q | " + bin +
+                  "/quad-remesh -q | " + bin + "/quad-pair -q | " + bin + "/quad-smooth -q --ref " + dir +
+                  "/t0.obj > " + dir + "/piped.obj") == 0);
+    // The single-process output has its records beside it (one.lq); the pipe's are inline.
+    check_same_mesh(read_model<PolyMesh>(dir + "/one.obj"), read_model<PolyMesh>(dir + "/piped.obj"));
+  }
+  SECTION("direct") {
+    REQUIRE(shell(bin + "/quadmesh " + model + " --method direct -o " + dir + "/one.obj -q") == 0);
+    REQUIRE(shell(bin + "/quad-pair " + dir + "/t0.obj --size-rel 0.01 -q | " + bin + "/quad-smooth -q --ref " +
+                  dir + "/t0.obj > " + dir + "/piped.obj") == 0);
+    check_same_mesh(read_model<PolyMesh>(dir + "/one.obj"), read_model<PolyMesh>(dir + "/piped.obj"));
+  }
 }
 
 TEST_CASE("bad input: exit 3, one line, no output left behind", "[e2e][bad]") {
