@@ -1,6 +1,6 @@
 #include "field/cross_field.hpp"
 
-#include <Eigen/SparseCholesky>
+#include <Eigen/CholmodSupport>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
@@ -162,22 +162,6 @@ int find_root(std::vector<int>& parent, int x) {
   return x;
 }
 
-// The cross of face f at its corner v, as e^{4i psi} in the face frame.
-Complex corner_cross(const TriMesh& mesh, const CrossField& field, FaceHandle f, VertexHandle v) {
-  HalfedgeHandle h = mesh.halfedge_handle(f);
-  for (int k = 0; k < 3; ++k, h = mesh.next_halfedge_handle(h))
-    if (mesh.from_vertex_handle(h) == v) return field.face_crosses(f).u[k];
-  return 1.0;
-}
-
-// The cross of face f at corner v measured from the direction t of one of
-// the face's edges at v: the hinge between two faces keeps that angle, so
-// it compares the crosses of neighbouring faces.
-Complex cross_from_edge(const TriMesh& mesh, const CrossField& field, FaceHandle f, VertexHandle v, const Vec3& t) {
-  const CrossField::FaceCrosses& fc = field.face_crosses(f);
-  return corner_cross(mesh, field, f, v) * std::conj(power4(t, {fc.e, fc.b, fc.n}));
-}
-
 // Winding of the interpolant along the boundary of face f, in turns of
 // e^{4i psi}: the cross index times 4.
 int face_winding4(const CrossField::FaceCrosses& fc) {
@@ -186,65 +170,78 @@ int face_winding4(const CrossField::FaceCrosses& fc) {
   return static_cast<int>(std::lround(turn / (2 * M_PI)));
 }
 
-// The index (times 4) of a free vertex v. Each face sees v's cross in its own
-// plane; across each edge at v the two faces' views differ by a jump (measured
-// from the shared edge). Around v the jumps add up to -4 K, K the angle defect,
-// plus 2 pi per quarter turn of the cross about v: index4 = (jumps + 4 K) / 2 pi.
-int vertex_index4(const TriMesh& mesh, const CrossField& field, VertexHandle v) {
-  double jumps = 0, angles = 0;
-  for (auto h : mesh.voh_range(v)) {
-    const Vec3 t = halfedge_direction(mesh, h);
-    const Vec3 in = halfedge_direction(mesh, mesh.prev_halfedge_handle(h));  // into v inside h's face
-    angles += std::acos(std::clamp(-OpenMesh::dot(t, in), -1.0, 1.0));
-    const Complex f = cross_from_edge(mesh, field, mesh.face_handle(h), v, t);
-    const Complex g = cross_from_edge(mesh, field, mesh.opposite_face_handle(h), v, t);
-    jumps += std::arg(f * std::conj(g));  // counterclockwise about v: from g to f
+// What face(h) sees at the two ends of halfedge h: its corner crosses at
+// from(h) and to(h) measured from the direction of h's edge (the hinge between
+// two faces keeps that angle, so it compares the crosses of neighbouring
+// faces), and how small its interpolant is at the edge's middle.
+struct EdgeView {
+  Complex from, to;
+  double middle = 0;  // |u_from + u_to|^2
+};
+
+// One pass over the faces: the edge views of every halfedge and, per free
+// vertex, the sum of its corner angles.
+void edge_views(const TriMesh& mesh, const CrossField& field, const std::vector<char>& on_feature,
+                std::vector<EdgeView>& views, std::vector<double>& angle_sum) {
+  views.assign(mesh.n_halfedges(), EdgeView());
+  angle_sum.assign(mesh.n_vertices(), 0.0);
+  for (auto f : mesh.faces()) {
+    if (f.deleted()) continue;
+    const CrossField::FaceCrosses& fc = field.face_crosses(f);
+    const Frame frame{fc.e, fc.b, fc.n};
+    HalfedgeHandle h = mesh.halfedge_handle(f);
+    Vec3 direction[3];
+    HalfedgeHandle halfedge[3];
+    for (int k = 0; k < 3; ++k, h = mesh.next_halfedge_handle(h))
+      halfedge[k] = h, direction[k] = halfedge_direction(mesh, h);
+    for (int k = 0; k < 3; ++k) {
+      const int next = (k + 1) % 3, prev = (k + 2) % 3;
+      const Complex edge = std::conj(power4(direction[k], frame));
+      views[halfedge[k].idx()] = {fc.u[k] * edge, fc.u[next] * edge, std::norm(fc.u[k] + fc.u[next])};
+      const int v = mesh.from_vertex_handle(halfedge[k]).idx();
+      if (!on_feature[v])
+        angle_sum[v] += std::acos(std::clamp(-OpenMesh::dot(direction[k], direction[prev]), -1.0, 1.0));
+    }
   }
-  return static_cast<int>(std::lround((jumps + 4 * (2 * M_PI - angles)) / (2 * M_PI)));
 }
 
-// A quarter turn that neither face of interior edge h winds around because
-// the two faces' views of the edge's crosses turn the opposite ways along it
-// (the zero sits on the edge): the windings of both faces along the edge, less
-// the jumps at its ends, in turns. Charging it to one face makes the indices
-// of faces and vertices add up exactly (Poincare-Hopf).
-int edge_winding4(const TriMesh& mesh, const CrossField& field, HalfedgeHandle h) {
-  const VertexHandle vi = mesh.from_vertex_handle(h), vj = mesh.to_vertex_handle(h);
-  const FaceHandle f = mesh.face_handle(h), g = mesh.opposite_face_handle(h);
-  const Vec3 t = halfedge_direction(mesh, h);
-  const Complex fi = cross_from_edge(mesh, field, f, vi, t), fj = cross_from_edge(mesh, field, f, vj, t);
-  const Complex gi = cross_from_edge(mesh, field, g, vi, t), gj = cross_from_edge(mesh, field, g, vj, t);
-  const double along = std::arg(fj * std::conj(fi)) + std::arg(gi * std::conj(gj));
-  const double ends = std::arg(fi * std::conj(gi)) + std::arg(gj * std::conj(fj));
-  return static_cast<int>(std::lround((along + ends) / (2 * M_PI)));
-}
-
-// Face, edge and vertex indices; each edge's quarter turn goes to the face
-// whose interpolant is smaller at the edge's middle (nearer its zero).
+// Face, edge and vertex indices (docs/algorithms/field.md, Singularities).
+// Across interior edge (i, j) between faces f and g the views jump at both
+// ends; a full turn left over by the windings of both faces along the edge
+// and those jumps is a quarter turn that neither face counted (the zero sits
+// on the edge): it goes to the face whose interpolant is smaller at the edge
+// middle. Around a free vertex v the jumps add up to -4 K, K the angle defect,
+// plus 2 pi per quarter turn of the cross about v: index4 = (jumps + 4 K) / 2 pi.
 std::vector<Singularity> find_singularities(const Model& model, const CrossField& field,
                                             const std::vector<char>& on_feature) {
   const TriMesh& mesh = model.mesh;
+  std::vector<EdgeView> views;
+  std::vector<double> angle_sum;
+  edge_views(mesh, field, on_feature, views, angle_sum);
   std::vector<int> index4(mesh.n_faces(), 0);
   for (auto f : mesh.faces())
     if (!f.deleted()) index4[f.idx()] = face_winding4(field.face_crosses(f));
+  std::vector<double> jumps(mesh.n_vertices(), 0.0);
   for (auto e : mesh.edges()) {
     if (e.deleted() || is_feature(model, e)) continue;
-    const HalfedgeHandle h = mesh.halfedge_handle(e, 0);
-    const int turns = edge_winding4(mesh, field, h);
-    if (turns == 0) continue;
-    const VertexHandle vi = mesh.from_vertex_handle(h), vj = mesh.to_vertex_handle(h);
-    const FaceHandle f = mesh.face_handle(h), g = mesh.opposite_face_handle(h);
-    auto middle = [&](FaceHandle x) {
-      return std::norm(corner_cross(mesh, field, x, vi) + corner_cross(mesh, field, x, vj));
-    };
-    index4[(middle(f) <= middle(g) ? f : g).idx()] -= turns;
+    const HalfedgeHandle h = mesh.halfedge_handle(e, 0), o = mesh.opposite_halfedge_handle(h);
+    const EdgeView& f = views[h.idx()];  // f sees i at f.from, j at f.to
+    const EdgeView& g = views[o.idx()];  // g sees j at g.from, i at g.to
+    const double jump_i = std::arg(f.from * std::conj(g.to));  // counterclockwise about i: from g to f
+    const double jump_j = std::arg(g.from * std::conj(f.to));
+    jumps[mesh.from_vertex_handle(h).idx()] += jump_i;
+    jumps[mesh.to_vertex_handle(h).idx()] += jump_j;
+    const double along = std::arg(f.to * std::conj(f.from)) + std::arg(g.to * std::conj(g.from));
+    const int turns = static_cast<int>(std::lround((along + jump_i + jump_j) / (2 * M_PI)));
+    if (turns != 0) index4[(f.middle <= g.middle ? mesh.face_handle(h) : mesh.face_handle(o)).idx()] -= turns;
   }
   std::vector<Singularity> singularities;
   for (auto f : mesh.faces())
     if (!f.deleted() && index4[f.idx()] != 0) singularities.push_back({f, VertexHandle(), index4[f.idx()]});
   for (auto v : mesh.vertices()) {
     if (v.deleted() || on_feature[v.idx()] || mesh.is_isolated(v)) continue;
-    const int i4 = vertex_index4(mesh, field, v);
+    const double defect = 2 * M_PI - angle_sum[v.idx()];
+    const int i4 = static_cast<int>(std::lround((jumps[v.idx()] + 4 * defect) / (2 * M_PI)));
     if (i4 != 0) singularities.push_back({FaceHandle(), v, i4});
   }
   return singularities;
@@ -368,8 +365,10 @@ CrossField compute_cross_field(const Model& model, const CrossFieldOptions& opti
   // eigenvector (A z = lambda M z) is the smoothest field. A tiny shift by the
   // lumped mass keeps their block positive definite for the factorization.
   std::vector<double> mass(n, 0.0);
-  for (int u = 0; u < n; ++u)
-    for (auto f : mesh.vf_range(vertex_of[u])) mass[u] += g.face_area[f.idx()] / 3;
+  for (auto f : mesh.faces())
+    if (!f.deleted())
+      for (auto v : f.vertices())
+        if (unknown[v.idx()] >= 0) mass[unknown[v.idx()]] += g.face_area[f.idx()] / 3;
   std::vector<char> component_constrained(n, 0);
   for (int u = 0; u < n; ++u)
     if (constrained[u]) component_constrained[find_root(parent, u)] = 1;
@@ -387,7 +386,13 @@ CrossField compute_cross_field(const Model& model, const CrossFieldOptions& opti
   if (n > 0) {
     Eigen::SparseMatrix<Complex> A(n, n);
     A.setFromTriplets(triplets.begin(), triplets.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<Complex>, Eigen::Lower> solver(A);
+    // CHOLMOD's simplicial LDL^T with its AMD ordering: on these meshes its
+    // ordering is several times faster than Eigen's and its factorization
+    // about 1.6 times; the supernodes are too small for the supernodal one.
+    Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<Complex>, Eigen::Lower> solver;
+    solver.cholmod().nmethods = 1;
+    solver.cholmod().method[0].ordering = CHOLMOD_AMD;
+    solver.compute(A);
     if (solver.info() != Eigen::Success) throw MeshingError("cross-field: the factorization failed");
     z = solver.solve(rhs);
     if (any_free_component) {

@@ -28,9 +28,11 @@ Geometry geometry_of(const Model& model) {
   }
   g.vertex_normal.resize(mesh.n_vertices());
   for (auto v : mesh.vertices()) {
-    Vec3 fallback(0, 0, 1);
-    for (auto f : v.faces()) fallback = g.face_normal[f.idx()];
-    g.vertex_normal[v.idx()] = unit_or(weighted[v.idx()], fallback);
+    Vec3& normal = g.vertex_normal[v.idx()];
+    normal = unit_or(weighted[v.idx()], Vec3(0, 0, 0));
+    if (normal != Vec3(0, 0, 0)) continue;
+    normal = Vec3(0, 0, 1);  // faces that cancel out: the last one's normal
+    for (auto f : v.faces()) normal = g.face_normal[f.idx()];
   }
   g.on_feature.assign(mesh.n_vertices(), 0);
   for (auto e : mesh.edges())
