@@ -616,8 +616,14 @@ bool Smoother::try_rotate_edge(HalfedgeHandle shared) {
   std::array<VertexHandle, 6> H;
   if (!hexagon_of(shared, H)) return false;
   const FaceHandle q = mesh_.face_handle(shared), n = mesh_.opposite_face_handle(shared);
-  // The diagonal's ends keep at least two quad edges each.
-  if (mesh_.valence(H[0]) < 3 || mesh_.valence(H[3]) < 3) return false;
+  // The old diagonal's ends lose an edge each: an interior one must keep
+  // three (two would be a doublet), one on a curve or boundary two.
+  auto keeps_enough = [&](VertexHandle v) {
+    bool on_curve = false;
+    for (auto h : mesh_.voh_range(v)) on_curve = on_curve || splits_fan(h);
+    return mesh_.valence(v) >= (on_curve ? 3u : 4u);
+  };
+  if (!keeps_enough(H[0]) || !keeps_enough(H[3])) return false;
 
   Vec3 normal = reference_[q.idx()] + reference_[n.idx()];
   if (!(normal.norm() > 0)) normal = principal_normal(q) + principal_normal(n);
