@@ -271,12 +271,11 @@ int CrossField::index4_sum() const {
   return sum;
 }
 
-CrossField cross_field_from_directions(const Model& model, std::vector<Vec3> directions) {
+CrossField CrossField::from_directions(const Model& model, const Geometry& g, std::vector<Vec3> directions) {
   const TriMesh& mesh = model.mesh;
   if (directions.size() != mesh.n_vertices())
     throw MeshingError("cross-field: " + std::to_string(directions.size()) + " directions for " +
                        std::to_string(mesh.n_vertices()) + " vertices");
-  const Geometry g = field_geometry::geometry_of(model);
   CrossField field;
   field.direction_ = std::move(directions);
   field.faces_.resize(mesh.n_faces());
@@ -299,6 +298,10 @@ CrossField cross_field_from_directions(const Model& model, std::vector<Vec3> dir
   }
   field.singularities_ = find_singularities(model, field, g.on_feature);
   return field;
+}
+
+CrossField cross_field_from_directions(const Model& model, std::vector<Vec3> directions) {
+  return CrossField::from_directions(model, field_geometry::geometry_of(model), std::move(directions));
 }
 
 CrossField compute_cross_field(const Model& model, const CrossFieldOptions& options) {
@@ -431,7 +434,7 @@ CrossField compute_cross_field(const Model& model, const CrossFieldOptions& opti
     const Complex r = l > 0 ? fourth_root(z[u] / l) : Complex(1, 0);
     directions[v.idx()] = r.real() * frame[u].e + r.imag() * frame[u].b;
   }
-  return cross_field_from_directions(model, std::move(directions));
+  return CrossField::from_directions(model, g, std::move(directions));
 }
 
 }  // namespace lq

@@ -17,6 +17,10 @@
 
 namespace lq {
 
+namespace field_geometry {
+struct Geometry;
+}
+
 struct CrossFieldOptions {
   // Inverse power iterations for components without any curve (sphere, torus).
   int power_iterations = 20;
@@ -68,7 +72,12 @@ class CrossField {
   const FaceCrosses& face_crosses(FaceHandle f) const { return faces_[f.idx()]; }
 
  private:
+  friend CrossField compute_cross_field(const Model&, const CrossFieldOptions&);
   friend CrossField cross_field_from_directions(const Model&, std::vector<Vec3>);
+  // Face crosses and singularities of the directions, with the geometry the
+  // caller already has.
+  static CrossField from_directions(const Model& model, const field_geometry::Geometry& g,
+                                    std::vector<Vec3> directions);
   std::vector<Vec3> direction_;     // per mesh vertex (copy)
   std::vector<FaceCrosses> faces_;  // per mesh face
   std::vector<Singularity> singularities_;
