@@ -571,7 +571,7 @@ bool Smoother::try_inner_quad_split(FaceHandle f) {
   const Vec3 centre = centroid(f);
   std::array<VertexHandle, 4> P;
   for (int i = 0; i < 4; ++i) {
-    P[i] = quads_.add_vertex(centre + 0.5 * (mesh_.point(q[i]) - centre));
+    P[i] = quads_.add_vertex(centre);
     if (quads_.label(q[i]) != kNone) quads_.set_label(P[i], 1 - quads_.label(q[i]));
   }
   std::vector<Quad> split = {Quad{P[0], P[1], P[2], P[3]}};
@@ -584,7 +584,17 @@ bool Smoother::try_inner_quad_split(FaceHandle f) {
     drop_new_vertices();
     return false;
   }
-  for (VertexHandle v : P) quads_.set_point(v, projector_.onto_surface(mesh_.point(v), surface, hint(v)));
+  // The inner quad's size: the best of a few shrinks of Q towards its centre.
+  auto place = [&](double shrink) {
+    for (int i = 0; i < 4; ++i)
+      quads_.set_point(P[i], projector_.onto_surface(centre + shrink * (mesh_.point(q[i]) - centre), surface, hint(P[i])));
+  };
+  double best_shrink = 0.5, best_sj = -std::numeric_limits<double>::max();
+  for (double shrink : {0.25, 0.4, 0.55, 0.7}) {
+    place(shrink);
+    if (const double sj = local_min_sj(added); sj > best_sj) best_sj = sj, best_shrink = shrink;
+  }
+  place(best_shrink);
   constexpr int kRounds = 3;
   for (int round = 0; round < kRounds; ++round)
     for (VertexHandle v : P) optimize_vertex(v);
