@@ -14,7 +14,10 @@ namespace {
 
 using points_detail::CurveEdges;
 namespace bgi = box_tree::bgi;
-using PointEntry = std::pair<box_tree::BoxPoint, int>;  // a point and its index
+// A point as a small cube, the index's box: points of a flat surface parallel
+// to the axes would have boxes of zero volume, and the R-tree's split
+// heuristics, which compare volumes, would then build overlapping nodes.
+using PointEntry = box_tree::BoxEntry;
 using PointTree = bgi::rtree<PointEntry, bgi::quadratic<16>>;
 
 // A curve point stays this far (in edge parameter) from the edge's ends: the
@@ -328,7 +331,7 @@ class Front {
       p.surface = t0_.surface(p.face);
       const int index = static_cast<int>(set_.points.size());
       set_.points.push_back(p);
-      trees_.at(p.surface).insert(PointEntry(box_tree::box_point(p.position), index));
+      trees_.at(p.surface).insert(entry(index));
       seed(index);
       ++report_.surface_points, ++report_.seed_points;
     }
@@ -374,7 +377,7 @@ class Front {
       const int s = t0_.surface(f);
       if (std::find(surfaces.begin(), surfaces.end(), s) == surfaces.end()) surfaces.push_back(s);
     });
-    for (int s : surfaces) trees_.at(s).insert(PointEntry(box_tree::box_point(p.position), i));
+    for (int s : surfaces) trees_.at(s).insert(entry(i));
   }
 
   void spawns_of(int i, std::vector<Spawn>& spawns) const {
@@ -460,9 +463,16 @@ class Front {
     if (excluded(p)) return ++report_.rejected_exclusion, -1;
     const int index = static_cast<int>(set_.points.size());
     set_.points.push_back(p);
-    trees_.at(p.surface).insert(PointEntry(box_tree::box_point(p.position), index));
+    trees_.at(p.surface).insert(entry(index));
     ++report_.surface_points;
     return index;
+  }
+
+  // Point i's entry in the index: a cube of a hundredth of the smallest size.
+  PointEntry entry(int i) const {
+    const Vec3& x = set_.points[i].position;
+    const double pad = 0.01 * size_.min();
+    return PointEntry(box_tree::box_around({x - Vec3(pad, pad, pad), x + Vec3(pad, pad, pad)}), i);
   }
 
   // An existing point of p's surface within alpha h(p) of p in the
