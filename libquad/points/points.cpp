@@ -171,8 +171,8 @@ class Front {
     for (int i = 0; i < set_.num_curve_points; ++i) index_curve_point(i);
     seed_closed_components();
     const long long limit = options_.max_points > 0 ? options_.max_points : automatic_limit();
-    // The FIFO queue: every point is pushed once, when accepted, so the
-    // points array is the queue and `head` its front.
+    // The FIFO queue of point indices: every point is pushed once (a seed,
+    // or when accepted) and never removed; `head` is its front.
     std::vector<int> queue = seeds_;
     queue.reserve(queue.size() + static_cast<std::size_t>(std::min<long long>(limit, 1 << 24)));
     std::vector<Spawn> spawns;
@@ -236,9 +236,11 @@ class Front {
     const double dh = h1 - h0;
     return std::fabs(dh) < 1e-9 * h0 ? l / h0 : l * std::log(h1 / h0) / dh;
   }
-  // The fraction of that edge where the integral reaches `part`.
+  // The fraction of that edge where the integral reaches `part` (the
+  // middle of an edge of zero length).
   static double inverse_size_fraction(double part, double l, double h0, double h1) {
     const double dh = h1 - h0;
+    if (!(l > 0)) return 0.5;
     return std::fabs(dh) < 1e-9 * h0 ? part * h0 / l : h0 / dh * std::expm1(part * dh / l);
   }
 
