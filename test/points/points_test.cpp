@@ -180,3 +180,26 @@ TEST_CASE("point records: malformed lines are input errors", "[points]") {
   wrong.alpha = 0;
   CHECK_THROWS_AS(generate_points(model, cross, uniform(model, 0.25), wrong), InputError);
 }
+
+TEST_CASE("cross_at_point takes barycentric coordinates in circulator order", "[points]") {
+  // On a sphere without curves the field varies from vertex to vertex: at
+  // each corner of a face, the face's cross is that vertex's direction
+  // brought into the face plane (CrossField::cross_at's own order, the
+  // from-vertices of the halfedges, misses it by up to 0.7 here).
+  const Model model = classified(shapes::sphere(1, 6));
+  const CrossField cross = compute_cross_field(model);
+  double worst = 0;
+  for (auto f : model.mesh.faces()) {
+    int k = 0;
+    const Vec3 n = model.mesh.calc_face_normal(f);
+    for (auto v : f.vertices()) {
+      Vec3 corner(0, 0, 0);
+      corner[k++] = 1;
+      const Cross c = cross_at_point(cross, f, corner);
+      Vec3 d = cross.direction(v);
+      d = (d - OpenMesh::dot(d, n) * n).normalized();
+      worst = std::max(worst, std::min(OpenMesh::cross(c.first, d).norm(), OpenMesh::cross(c.second, d).norm()));
+    }
+  }
+  CHECK(worst < 0.05);
+}
