@@ -4,11 +4,6 @@
 
 namespace lq::field_geometry {
 
-Vec3 unit_or(const Vec3& v, const Vec3& fallback) {
-  const double l = v.norm();
-  return l > 0 && std::isfinite(l) ? v / l : fallback;
-}
-
 Geometry geometry_of(const Model& model) {
   const TriMesh& mesh = model.mesh;
   Geometry g;

@@ -2,6 +2,7 @@
 // share (internal to libquad/field).
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "core/model.hpp"
@@ -22,7 +23,11 @@ struct Geometry {
 
 Geometry geometry_of(const Model& model);
 
-// v / |v|, or fallback for a zero or non-finite v.
-Vec3 unit_or(const Vec3& v, const Vec3& fallback);
+// v / |v|, or fallback for a zero or non-finite v. Inline: the cross-field
+// calls it several times per edge.
+inline Vec3 unit_or(const Vec3& v, const Vec3& fallback) {
+  const double l = v.norm();
+  return l > 0 && std::isfinite(l) ? v / l : fallback;
+}
 
 }  // namespace lq::field_geometry
