@@ -46,7 +46,7 @@ std::string cloud_ply(const lq::PointSet& set) {
 
 int main(int argc, char** argv) {
   return lq::cli::run("quad-points", [&] {
-    std::vector<lq::cli::Flag> flags = lq::cli::common_and_size_flags();
+    std::vector<lq::cli::Flag> flags = lq::cli::common_and_size_field_flags();
     flags.push_back({"--alpha", "A", "exclusion: no two points closer than A h in the cross frame (default 0.75)"});
     flags.push_back({"--cloud", "FILE.ply", "write the points as a PLY point cloud, labels as two colours"});
     lq::cli::CommandLine cmd("quad-points", "[IN] [-o OUT] [options]", flags);
@@ -62,39 +62,28 @@ int main(int argc, char** argv) {
     lq::compact(model);
     const double t_classify = seconds_since(mark);
 
-    // The fields quad-field wrote, else computed here with the size flags.
+    // The fields quad-field wrote, else computed here as quadmesh does (a
+    // size flag recomputes them).
     mark = std::chrono::steady_clock::now();
     const std::string name = cmd.input() == "-" ? "stdin" : cmd.input();
-    const bool have_cross = has_record(model.stage_records, "cross");
-    const bool have_size = has_record(model.stage_records, "size");
-    const lq::CrossField cross = have_cross ? lq::cross_field_from_records(model.stage_records, model, name)
-                                            : lq::compute_cross_field(model);
-    lq::SizeOptions size_options;
-    size_options.size = cmd.number("--size", 0);
-    size_options.size_rel = cmd.number("--size-rel", size_options.size_rel);
-    size_options.quads = cmd.integer("--quads", 0);
-    const bool size_requested = cmd.has("--size") || cmd.has("--size-rel") || cmd.has("--quads");
-    const bool read_size = have_size && !size_requested;
-    const lq::SizeField size = read_size ? lq::size_field_from_records(model.stage_records, model, name)
-                                         : lq::compute_size_field(model, size_options);
-    if (!have_cross || !read_size) {  // the next stages read the fields from the records too
-      std::vector<std::string> records = lq::without_field_records(model.stage_records);
-      for (const std::string& r : lq::cross_field_records(cross, model)) records.push_back(r);
-      for (const std::string& r : lq::size_field_records(size, model)) records.push_back(r);
-      model.stage_records = std::move(records);
-    }
+    bool size_requested = false;
+    for (const char* flag : {"--size", "--size-rel", "--quads", "--size-field", "--size-min", "--size-max",
+                             "--gradation", "--points-per-turn", "--no-curvature", "--no-small-features"})
+      size_requested = size_requested || cmd.has(flag);
+    const bool read_fields =
+        has_record(model.stage_records, "cross") && has_record(model.stage_records, "size") && !size_requested;
+    const lq::Fields fields =
+        read_fields ? lq::Fields{lq::cross_field_from_records(model.stage_records, model, name),
+                                 lq::size_field_from_records(model.stage_records, model, name)}
+                    : lq::field_stage(model, lq::size_options(cmd, model));
     const double t_field = seconds_since(mark);
 
     lq::PointOptions options;
     options.alpha = cmd.number("--alpha", options.alpha);
     lq::PointReport report;
     mark = std::chrono::steady_clock::now();
-    const lq::PointSet points = lq::generate_points(model, cross, size, options, &report);
+    const lq::PointSet points = lq::points_stage(model, fields, options, &report);
     const double t_points = seconds_since(mark);
-
-    std::vector<std::string> records = lq::without_point_records(model.stage_records);
-    for (const std::string& r : lq::point_records(points, model)) records.push_back(r);
-    model.stage_records = std::move(records);
 
     mark = std::chrono::steady_clock::now();
     lq::cli::write_output(cmd, model);
