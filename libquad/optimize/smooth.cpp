@@ -562,7 +562,8 @@ bool Smoother::try_hexagon_fix(VertexHandle v, HalfedgeHandle shared) {
 // (P0, P1, P2, P3), Pi joined to qi, and the four quads (qi, qi+1, Pi+1, Pi).
 // Q's sides stay as they are (curves and their labels kept), and every qi gets
 // one more quad edge, so a straight vertex gets two quads. Pi takes the label
-// opposite to qi's. Undone unless the minimum sj of the region increases.
+// opposite to qi's. Undone unless the five quads are valid and their minimum
+// sj is above Q's.
 bool Smoother::try_inner_quad_split(FaceHandle f) {
   const int surface = quads_.surface(f);
   if (!projector_.has_surface(surface)) return false;
@@ -599,7 +600,10 @@ bool Smoother::try_inner_quad_split(FaceHandle f) {
   for (int round = 0; round < kRounds; ++round)
     for (VertexHandle v : P) optimize_vertex(v);
   for (FaceHandle g : added) set_reference_normal(g);
-  if (local_min_sj(added) > before) return true;
+  // Valid against T0's normals and against their own (a quad can agree with
+  // T0 and still be a bow tie in its own plane).
+  const Tangle after = tangle(added);
+  if (after.inverted == 0 && after.folded == 0 && after.min_sj > before) return true;
   if (replace_faces(added, {q}, surface).empty()) return true;  // kept: Q does not fit back
   drop_new_vertices();
   return false;
