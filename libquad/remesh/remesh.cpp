@@ -256,8 +256,10 @@ class Remesher {
       const double edge_distance = opposite_length[edge] > 0 ? l[edge] * area2 / opposite_length[edge] : 0;
       const HalfedgeHandle h = mesh_.find_halfedge(v[(edge + 1) % 3], v[(edge + 2) % 3]);
       if (edge_distance <= eps && !is_feature_edge(model_, mesh_.edge_handle(h))) {
-        const double sum_edge = l[(edge + 1) % 3] + l[(edge + 2) % 3];
-        adopt(split_edge_at(model_, h, l[(edge + 2) % 3] / sum_edge), gp.label);
+        // The foot of the perpendicular (the point moves by edge_distance only).
+        const Vec3 a = mesh_.point(v[(edge + 1) % 3]), b = mesh_.point(v[(edge + 2) % 3]);
+        const double t = std::clamp(((q - a) | (b - a)) / (b - a).sqrnorm(), options_.snap, 1 - options_.snap);
+        adopt(split_edge_at(model_, h, t), gp.label);
         continue;
       }
       if (edge_distance <= eps && opposite_length[edge] > 0 && area2 > 0) {

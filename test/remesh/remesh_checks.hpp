@@ -132,16 +132,27 @@ inline void check_t1(const Model& t0, const Model& t1, const PointSet& points, c
   if (expect.all_removed) CHECK(r.originals_removed == r.originals);
   CHECK(r.removed_fraction() >= expect.min_removed);
 
-  // Every point (unless merged) is a vertex at its position.
-  const TriangleTree vertices_as_points([&] {
-    std::vector<TriangleTree::Triangle> t;
-    for (auto v : mesh.vertices()) t.push_back({mesh.point(v), mesh.point(v), mesh.point(v), v.idx()});
-    return t;
-  }());
+  // Every point is a vertex, within `snap` times the longest edge of its
+  // parent element of T0 (snapped, merged, projected onto an edge) or at its
+  // position: vertices sorted by x, each point checked against those close in x.
+  const double snap = RemeshOptions{}.snap;
+  std::vector<Vec3> sorted;
+  for (auto v : mesh.vertices()) sorted.push_back(mesh.point(v));
+  std::sort(sorted.begin(), sorted.end(), [](const Vec3& a, const Vec3& b) { return a[0] < b[0]; });
   int missing = 0;
-  for (const GeneratedPoint& p : points.points)
-    if (vertices_as_points.closest(p.position).distance > 1e-6 * diag) ++missing;
-  CHECK(missing <= r.points_merged + r.points_snapped);
+  for (const GeneratedPoint& p : points.points) {
+    double scale = 0;
+    if (p.kind == PointKind::curve) scale = t0.mesh.calc_edge_length(p.edge);
+    if (p.kind == PointKind::surface)
+      for (auto h : t0.mesh.fh_range(p.face)) scale = std::max(scale, t0.mesh.calc_edge_length(h));
+    const double tol = 1e-9 * diag + snap * scale;
+    auto it = std::lower_bound(sorted.begin(), sorted.end(), p.position[0] - tol,
+                               [](const Vec3& a, double x) { return a[0] < x; });
+    bool found = false;
+    for (; it != sorted.end() && (*it)[0] <= p.position[0] + tol && !found; ++it) found = (*it - p.position).norm() <= tol;
+    missing += found ? 0 : 1;
+  }
+  CHECK(missing == 0);
 
   // Topology and features.
   const auto before = surface_topology(t0), after = surface_topology(t1);

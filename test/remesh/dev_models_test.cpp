@@ -1,0 +1,76 @@
+// The remesher on every dev model with the real points (classify, field,
+// generate_points at the default size, 1% of the diagonal): T1 keeps every
+// property of check_t1, at least 99% of T0's vertices go. Prints one line a
+// model (removed fraction, seconds per output vertex).
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <dirent.h>
+#include <string>
+
+#include "core/error.hpp"
+#include "field/cross_field.hpp"
+#include "field/size_field.hpp"
+#include "io/model_io.hpp"
+#include "pipeline/pipeline.hpp"
+#include "remesh_checks.hpp"
+
+using namespace lq;
+using namespace lq::remesh_test;
+
+namespace {
+
+std::vector<std::string> dev_models() {
+  std::vector<std::string> paths;
+  DIR* dir = opendir(LQ_DEV_MODELS);
+  if (!dir) return paths;
+  while (dirent* entry = readdir(dir)) {
+    const std::string name = entry->d_name;
+    const std::size_t dot = name.rfind('.');
+    const std::string ext = dot == std::string::npos ? "" : name.substr(dot);
+    if (ext == ".obj" || ext == ".stl" || ext == ".msh") paths.push_back(name);
+  }
+  closedir(dir);
+  std::sort(paths.begin(), paths.end());
+  return paths;
+}
+
+}  // namespace
+
+TEST_CASE("the remesher on the dev models with the generated points", "[remesh][dev]") {
+  const std::vector<std::string> models = dev_models();
+  if (models.empty()) {
+    WARN("skipped: no dev models at " LQ_DEV_MODELS);
+    return;
+  }
+  std::printf("%-32s %8s %8s %8s %9s %7s %6s %10s\n", "model", "T0 v", "points", "T1 v", "removed", "passes",
+              "s", "us/vertex");
+  for (const std::string& name : models) {
+    {
+      Model t0;
+      try {
+        t0 = read_model<TriMesh>(std::string(LQ_DEV_MODELS) + "/" + name);
+      } catch (const InputError& e) {
+        WARN(name << " skipped, unreadable: " << e.what());
+        continue;
+      }
+      classify_stage(t0, {});
+      compact(t0);
+      const CrossField cross = compute_cross_field(t0);
+      const SizeField size = compute_size_field(t0, SizeOptions{});
+      const PointSet points = generate_points(t0, cross, size);
+      Model t1 = t0;
+      const auto start = std::chrono::steady_clock::now();
+      const RemeshResult result = remesh_to_points(t1, points);
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const RemeshReport& r = result.report;
+      std::printf("%-32s %8d %8d %8d %8.2f%% %7d %6.2f %10.1f\n", name.c_str(), t0.num_model_vertices, r.points,
+                  t1.num_model_vertices, 100 * r.removed_fraction(), r.passes, seconds,
+                  1e6 * seconds / std::max(1, t1.num_model_vertices));
+      std::fflush(stdout);
+      INFO(name);
+      check_t1(t0, t1, points, result, {false, 0.99, 0.8});
+    }
+  }
+}
