@@ -52,14 +52,7 @@ std::string crosses_obj(const lq::Model& model, const lq::CrossField& field) {
 
 int main(int argc, char** argv) {
   return lq::cli::run("quad-field", [&] {
-    std::vector<lq::cli::Flag> flags = lq::cli::common_and_size_flags();  // --size-rel defaults to 0.01 here
-    flags.push_back({"--size-field", "FILE", "prescribed size per vertex: 'size V H' records or one number a line"});
-    flags.push_back({"--size-min", "H", "no size below H"});
-    flags.push_back({"--size-max", "H", "no size above H"});
-    flags.push_back({"--gradation", "G", "neighbouring sizes differ by at most a factor G (default 1.3, 0: off)"});
-    flags.push_back({"--points-per-turn", "N", "points per full turn of curvature (default 16)"});
-    flags.push_back({"--no-curvature", "", "do not adapt the size to the curvature"});
-    flags.push_back({"--no-small-features", "", "do not adapt the size to thin walls and short curves"});
+    std::vector<lq::cli::Flag> flags = lq::cli::common_and_size_field_flags();  // --size-rel defaults to 0.01
     flags.push_back({"--crosses", "FILE.obj", "write the crosses as segments, singularities as points"});
     lq::cli::CommandLine cmd("quad-field", "[IN] [-o OUT] [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;
@@ -74,31 +67,12 @@ int main(int argc, char** argv) {
     lq::compact(model);  // record numbers are the written file's vertex numbers
     const double t_classify = seconds_since(mark);
 
-    lq::SizeOptions size;
-    size.size = cmd.number("--size", 0);
-    size.size_rel = cmd.number("--size-rel", size.size_rel);
-    size.quads = cmd.integer("--quads", 0);
-    size.size_min = cmd.number("--size-min", 0);
-    size.size_max = cmd.number("--size-max", 0);
-    size.gradation = cmd.number("--gradation", size.gradation);
-    size.points_per_turn = cmd.integer("--points-per-turn", size.points_per_turn);
-    size.curvature = !cmd.has("--no-curvature");
-    size.small_features = !cmd.has("--no-small-features");
-    if (cmd.has("--size-field")) size.prescribed = lq::read_size_file(cmd.text("--size-field"), model);
-
+    const lq::SizeOptions size = lq::size_options(cmd, model);
     mark = std::chrono::steady_clock::now();
-    const lq::CrossField field = lq::compute_cross_field(model);
-    const double t_cross = seconds_since(mark);
-    mark = std::chrono::steady_clock::now();
-    const lq::SizeField sizes = lq::compute_size_field(model, size);
-    const double t_size = seconds_since(mark);
-
-    std::vector<std::string> records = lq::without_field_records(model.stage_records);
-    const std::vector<std::string> cross_records = lq::cross_field_records(field, model);
-    const std::vector<std::string> size_records = lq::size_field_records(sizes, model);
-    records.insert(records.end(), cross_records.begin(), cross_records.end());
-    records.insert(records.end(), size_records.begin(), size_records.end());
-    model.stage_records = std::move(records);
+    const lq::Fields fields = lq::field_stage(model, size);
+    const lq::CrossField& field = fields.cross;
+    const lq::SizeField& sizes = fields.size;
+    const double t_field = seconds_since(mark);
 
     mark = std::chrono::steady_clock::now();
     lq::cli::write_output(cmd, model);
@@ -111,8 +85,7 @@ int main(int argc, char** argv) {
     if (cmd.has("-v"))
       std::cerr << "quad-field: " << field.singularities().size() << " singularities (" << singular_faces
                 << " faces, " << singular_vertices << " vertices, index sum " << field.index4_sum() << "/4), size "
-                << sizes.min() << " to " << sizes.max() << "; cross-field " << t_cross << " s, size field " << t_size
-                << " s, read " << t_read << " s\n";
+                << sizes.min() << " to " << sizes.max() << "; field " << t_field << " s, read " << t_read << " s\n";
     if (cmd.has("--stats")) {
       std::ostringstream json;
       json << "{\n  \"input\": {\"vertices\": " << model.num_model_vertices << ", \"triangles\": " << model.mesh.n_faces()
@@ -122,7 +95,7 @@ int main(int argc, char** argv) {
            << ", \"index4_sum\": " << field.index4_sum() << ", \"size_min\": " << sizes.min()
            << ", \"size_max\": " << sizes.max() << "},\n"
            << "  \"time_s\": {\"read\": " << t_read << ", \"classify\": " << t_classify << ", \"field\": "
-           << t_cross + t_size << ", \"cross_field\": " << t_cross << ", \"size_field\": " << t_size
+           << t_field
            << ", \"write\": " << t_write << ", \"total\": " << seconds_since(start) << "}\n}\n";
       lq::write_text_file(cmd.text("--stats"), json.str());
     }
