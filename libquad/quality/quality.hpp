@@ -51,7 +51,9 @@ HausdorffDistance hausdorff_distance(const MeshA& a, const MeshB& b, const Hausd
 struct SurfaceTopology {
   int surface = 0;  // surface id (kNone = -1 for faces without one)
   int faces = 0, edges = 0, vertices = 0;
-  int boundary_loops = 0;  // cycles of edges that have exactly one face of this surface
+  // Boundary loops: connected components of the edges that have exactly one
+  // face of this surface (two cycles touching at a vertex count once).
+  int boundary_loops = 0;
   int euler() const { return vertices - edges + faces; }
 };
 

@@ -30,19 +30,16 @@ std::vector<FaceSide> face_sides(const ModelT<Mesh>& model, const std::vector<Fa
   return sides;
 }
 
-// Counts the cycles of boundary sides (ordered by their from vertex). Each
-// walk follows the face orientation from side to side; at a vertex with
-// several ways on (two loops touching) it takes the one met first when
-// turning around the vertex through faces of the surface on this sheet.
+// Counts the cycles of boundary sides (ordered by their from vertex): each
+// side is joined to the side that follows it when turning around its end
+// through faces of the surface on its sheet. Where the surface goes on across
+// sheets instead (a non-manifold curve inside the surface), which side follows
+// is a matter of choice that would depend on vertex numbering: all sides
+// leaving that model vertex are joined, so the count does not depend on it.
 template <class Mesh>
 int count_loops(const ModelT<Mesh>& model, int surface, const std::vector<FaceSide>& boundary,
-                std::vector<int>& boundary_index) {
+                const std::vector<int>& boundary_index) {
   const auto& mesh = model.mesh;
-  auto first_from = [&](int v) {
-    return std::lower_bound(boundary.begin(), boundary.end(), v,
-                            [](const FaceSide& s, int x) { return s.from < x; }) - boundary.begin();
-  };
-  // The next boundary side of this surface after h when turning around h's end on its sheet.
   auto turn = [&](HalfedgeHandle h) {
     HalfedgeHandle g = mesh.next_halfedge_handle(h);
     const VertexHandle v = mesh.to_vertex_handle(h);
@@ -55,22 +52,27 @@ int count_loops(const ModelT<Mesh>& model, int surface, const std::vector<FaceSi
     return -1;
   };
 
-  std::vector<char> used(boundary.size(), 0);
-  int loops = 0;
-  for (std::size_t start = 0; start < boundary.size(); ++start) {
-    if (used[start]) continue;
-    ++loops;
-    int current = static_cast<int>(start);
-    for (std::size_t step = 0; step < boundary.size() && current >= 0; ++step) {
-      used[current] = 1;
-      int next = turn(boundary[current].h);
-      if (next >= 0 && used[next]) break;  // closed
-      if (next < 0)  // the surface goes on across sheets here: any side leaving this vertex
-        for (auto i = first_from(boundary[current].to);
-             i < static_cast<long>(boundary.size()) && boundary[i].from == boundary[current].to; ++i)
-          if (!used[i]) { next = static_cast<int>(i); break; }
-      current = next;
+  std::vector<int> parent(boundary.size());
+  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
+  auto find = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  int loops = static_cast<int>(boundary.size());
+  auto join = [&](int a, int b) {
+    a = find(a), b = find(b);
+    if (a != b) parent[a] = b, --loops;
+  };
+  for (std::size_t i = 0; i < boundary.size(); ++i) {
+    const int next = turn(boundary[i].h);
+    if (next >= 0) {
+      join(static_cast<int>(i), next);
+      continue;
     }
+    const int to = boundary[i].to;
+    auto j = std::lower_bound(boundary.begin(), boundary.end(), to,
+                              [](const FaceSide& s, int x) { return s.from < x; });
+    for (; j != boundary.end() && j->from == to; ++j) join(static_cast<int>(i), static_cast<int>(j - boundary.begin()));
   }
   return loops;
 }
