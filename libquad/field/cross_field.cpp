@@ -251,7 +251,8 @@ std::vector<Singularity> find_singularities(const Model& model, const CrossField
 
 Cross CrossField::cross_at(FaceHandle f, const Vec3& bary) const {
   const FaceCrosses& fc = faces_[f.idx()];
-  const Complex u = bary[0] * fc.u[0] + bary[1] * fc.u[1] + bary[2] * fc.u[2];
+  // Circulator vertex k is the from-vertex of halfedge k + 1 (FaceCrosses::u).
+  const Complex u = bary[0] * fc.u[1] + bary[1] * fc.u[2] + bary[2] * fc.u[0];
   const double l = std::sqrt(std::norm(u));
   Cross cross;
   if (!(l > 1e-12 * (std::fabs(bary[0]) + std::fabs(bary[1]) + std::fabs(bary[2])))) {

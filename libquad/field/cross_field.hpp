@@ -50,8 +50,9 @@ class CrossField {
   Vec3 direction(VertexHandle v) const { return direction_[v.idx()]; }
   const std::vector<Vec3>& directions() const { return direction_; }
 
-  // The cross at a point of a face given by barycentric coordinates (any
-  // order of magnitude; they need not sum to 1): the power-4 interpolation of
+  // The cross at a point of a face given by barycentric coordinates of its
+  // vertices in circulator order (f.vertices(), as SizeField::size_at; any
+  // order of magnitude, they need not sum to 1): the power-4 interpolation of
   // the face's three corner crosses, in the face plane. O(1), no allocation.
   Cross cross_at(FaceHandle f, const Vec3& bary) const;
 
@@ -65,6 +66,8 @@ class CrossField {
 
   // The per-face data cross_at reads: the face frame and, per corner, the
   // cross as the unit complex number e^{4i psi} (psi its angle in that frame).
+  // u[k] belongs to the from-vertex of the k-th halfedge from
+  // halfedge_handle(f), which is vertex (k + 2) % 3 in circulator order.
   struct FaceCrosses {
     Vec3 e, b, n;  // orthonormal: e along the first edge, n the face normal
     std::complex<double> u[3];

@@ -386,7 +386,7 @@ class Front {
     const GeneratedPoint& p = set_.points[i];
     spawns.clear();
     if (p.kind == PointKind::surface) {
-      const Cross c = cross_at_point(cross_, p.face, p.bary);
+      const Cross c = cross_.cross_at(p.face, p.bary);
       // The direction back to the parent leads onto the parent: not walked.
       Vec3 back(0, 0, 0);
       if (p.parent >= 0) back = set_.points[p.parent].position - p.position;
@@ -398,7 +398,7 @@ class Front {
       return;
     }
     for_each_face_of_curve_point(p, [&](FaceHandle f, const Vec3& b) {
-      const Cross c = cross_at_point(cross_, f, b);
+      const Cross c = cross_.cross_at(f, b);
       for (const Vec3& d : {c.first, c.second, -c.first, -c.second}) {
         if (enters_face(p, f, d)) spawns.push_back({f, b, d});
         else ++report_.skipped_directions;
@@ -480,7 +480,7 @@ class Front {
   // An existing point of p's surface within alpha h(p) of p in the
   // L-infinity norm of p's frame (cross first, second, face normal).
   bool excluded(const GeneratedPoint& p) const {
-    const Cross c = cross_at_point(cross_, p.face, p.bary);
+    const Cross c = cross_.cross_at(p.face, p.bary);
     const Vec3& n = cross_.face_crosses(p.face).n;
     const double r = options_.alpha * size_.size_at(p.face, p.bary);
     Vec3 reach;  // the axis-aligned box of the frame's cube of half side r
@@ -532,11 +532,6 @@ Vec3 point_on_face(const TriMesh& mesh, FaceHandle f, const Vec3& bary) {
          bary[2] * mesh.point(mesh.to_vertex_handle(h[2]));
 }
 
-Cross cross_at_point(const CrossField& cross, FaceHandle f, const Vec3& bary) {
-  // cross_at's k-th coordinate belongs to the from-vertex of the k-th
-  // halfedge, which is the (k - 1)-th vertex in circulator order.
-  return cross.cross_at(f, Vec3(bary[2], bary[0], bary[1]));
-}
 
 PointSet generate_points(const Model& t0, const CrossField& cross, const SizeField& size, const PointOptions& options,
                          PointReport* report) {

@@ -85,12 +85,6 @@ struct PointReport {
 PointSet generate_points(const Model& t0, const CrossField& cross, const SizeField& size,
                          const PointOptions& options = {}, PointReport* report = nullptr);
 
-// The cross of the field at a point of face f given by barycentric
-// coordinates in circulator order (f.vertices(), as GeneratedPoint::bary and
-// SizeField::size_at): CrossField::cross_at takes them in the order of the
-// from-vertices of the face's halfedges, which is that order rotated by one.
-Cross cross_at_point(const CrossField& cross, FaceHandle f, const Vec3& bary);
-
 // The position of barycentric coordinates (circulator order) in face f:
 // GeneratedPoint::position of a surface point.
 Vec3 point_on_face(const TriMesh& mesh, FaceHandle f, const Vec3& bary);

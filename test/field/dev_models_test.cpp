@@ -89,9 +89,10 @@ TEST_CASE("quad-field on the dev models", "[field][dev]") {
                          .normalized();
       // Barycentric coordinates of the edge's ends and middle.
       Vec3 at_from(0, 0, 0), at_to(0, 0, 0);
-      int k = 0;
-      for (auto h : f.halfedges()) {
-        if (h == curve_edge) at_from[k] = 1, at_to[(k + 1) % 3] = 1;
+      int k = 0;  // circulator order, as cross_at takes them
+      for (auto v : f.vertices()) {
+        if (v == model.mesh.from_vertex_handle(curve_edge)) at_from[k] = 1;
+        if (v == model.mesh.to_vertex_handle(curve_edge)) at_to[k] = 1;
         ++k;
       }
       for (const Vec3& b : {at_from, at_to, 0.5 * (at_from + at_to)})

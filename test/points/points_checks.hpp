@@ -138,7 +138,7 @@ inline long long check_exclusion(const Model& model, const CrossField& cross, co
   for (std::size_t j = 0; j < entries.size(); ++j) {
     const GeneratedPoint& q = set.points[entries[j].point];
     if (q.kind != PointKind::surface || entries[j].surface != q.surface) continue;
-    const Cross c = cross_at_point(cross, q.face, q.bary);
+    const Cross c = cross.cross_at(q.face, q.bary);
     const Vec3 n = model.mesh.calc_face_normal(q.face);
     const double r = alpha * size.size_at(q.face, q.bary);
     // The frame's cube of half side r lies within r sqrt(3) in x.

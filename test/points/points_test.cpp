@@ -181,11 +181,11 @@ TEST_CASE("point records: malformed lines are input errors", "[points]") {
   CHECK_THROWS_AS(generate_points(model, cross, uniform(model, 0.25), wrong), InputError);
 }
 
-TEST_CASE("cross_at_point takes barycentric coordinates in circulator order", "[points]") {
+TEST_CASE("cross_at takes barycentric coordinates in circulator order", "[points]") {
   // On a sphere without curves the field varies from vertex to vertex: at
   // each corner of a face, the face's cross is that vertex's direction
-  // brought into the face plane (CrossField::cross_at's own order, the
-  // from-vertices of the halfedges, misses it by up to 0.7 here).
+  // brought into the face plane (the from-vertices of the halfedges, an
+  // order rotated by one, would miss it by up to 0.7 here).
   const Model model = classified(shapes::sphere(1, 6));
   const CrossField cross = compute_cross_field(model);
   double worst = 0;
@@ -195,7 +195,7 @@ TEST_CASE("cross_at_point takes barycentric coordinates in circulator order", "[
     for (auto v : f.vertices()) {
       Vec3 corner(0, 0, 0);
       corner[k++] = 1;
-      const Cross c = cross_at_point(cross, f, corner);
+      const Cross c = cross.cross_at(f, corner);
       Vec3 d = cross.direction(v);
       d = (d - OpenMesh::dot(d, n) * n).normalized();
       worst = std::max(worst, std::min(OpenMesh::cross(c.first, d).norm(), OpenMesh::cross(c.second, d).norm()));
