@@ -90,12 +90,18 @@ class Smoother {
     return s;
   }
   void restore(const Snapshot& s) {
-    for (auto v : mesh_.vertices()) mesh_.set_point(v, s.points[v.idx()]);
+    for (auto v : mesh_.vertices()) {
+      mesh_.set_point(v, s.points[v.idx()]);
+      touch(v);
+    }
     hints_ = s.hints;
     update_reference_normals();
   }
+  // Recomputes the reference normals of the faces a change reached since
+  // their last computation (the others would project the same centroid again).
   void update_reference_normals() {
-    for (auto f : mesh_.faces()) set_reference_normal(f);
+    for (auto f : mesh_.faces())
+      if (reference_stale(f)) set_reference_normal(f);
   }
 
  private:
@@ -120,6 +126,35 @@ class Smoother {
     for (auto v : mesh_.fv_range(f)) c += mesh_.point(v);
     return c / 4;
   }
+  // Change ticks, by model vertex: the last change of v's position, of a face
+  // at v or of such a face's reference normal (changed_), and when the
+  // optimisation of v last found no better position (stuck_, 0 for never).
+  long& changed(VertexHandle v) {
+    const auto n = static_cast<std::size_t>(quads_.num_model_vertices);
+    if (changed_.size() < n) changed_.resize(n, 0), stuck_.resize(n, 0);
+    return changed_[quads_.model_vertex(v)];
+  }
+  void touch(VertexHandle v) { changed(v) = ++tick_; }
+  void touch_face(FaceHandle f) {
+    for (auto v : mesh_.fv_range(f)) touch(v);
+  }
+  bool reference_stale(FaceHandle f) {
+    if (f.idx() >= static_cast<int>(reference_tick_.size())) return true;
+    for (auto v : mesh_.fv_range(f))
+      if (changed(v) > reference_tick_[f.idx()]) return true;
+    return false;
+  }
+  // Whether optimising v again would try exactly what failed last time:
+  // nothing it depends on (its faces, their vertices and normals) changed since.
+  bool still_stuck(VertexHandle v, const std::vector<FaceHandle>& faces) {
+    changed(v);
+    const long since = stuck_[quads_.model_vertex(v)];
+    if (since == 0) return false;
+    for (FaceHandle f : faces)
+      for (auto w : mesh_.fv_range(f))
+        if (changed(w) > since) return false;
+    return true;
+  }
   int& hint(VertexHandle v) {
     if (v.idx() >= static_cast<int>(hints_.size())) hints_.resize(mesh_.n_vertices(), -1);
     return hints_[v.idx()];
@@ -133,17 +168,22 @@ class Smoother {
       reference_.resize(mesh_.n_faces(), Vec3(0, 0, 0));
       face_hints_.resize(mesh_.n_faces(), -1);
       offsets_.resize(mesh_.n_faces(), 0.0);
+      reference_tick_.resize(mesh_.n_faces(), -1);
     }
     const int surface = quads_.surface(f);
-    if (!projector_.has_surface(surface)) {
-      reference_[f.idx()] = Vec3(0, 0, 0);
-      return;
+    Vec3 reference(0, 0, 0);
+    if (projector_.has_surface(surface)) {
+      int& h = face_hints_[f.idx()];
+      const Vec3 c = centroid(f);
+      offsets_[f.idx()] = (projector_.onto_surface(c, surface, h) - c).norm();
+      auto it = orientation_.find(surface);
+      reference = projector_.triangle_normal(h) * (it == orientation_.end() ? 1.0 : it->second);
     }
-    int& h = face_hints_[f.idx()];
-    const Vec3 c = centroid(f);
-    offsets_[f.idx()] = (projector_.onto_surface(c, surface, h) - c).norm();
-    auto it = orientation_.find(surface);
-    reference_[f.idx()] = projector_.triangle_normal(h) * (it == orientation_.end() ? 1.0 : it->second);
+    if (reference != reference_[f.idx()]) {
+      reference_[f.idx()] = reference;
+      touch_face(f);
+    }
+    reference_tick_[f.idx()] = tick_;
   }
   // T0 and the quads may be wound oppositely: each surface takes the majority
   // orientation of its quads against T0.
@@ -235,6 +275,9 @@ class Smoother {
   std::vector<int> face_hints_;   // per face: t0 triangle nearest its centroid
   std::vector<double> offsets_;   // per face: distance of its centroid to T0
   std::map<int, double> orientation_;  // per surface: +1 or -1
+  std::vector<long> reference_tick_;   // per face: tick_ when its reference normal was computed
+  std::vector<long> changed_, stuck_;  // see changed()
+  long tick_ = 0;
   bool topology_changed_ = false;
 };
 
@@ -309,6 +352,8 @@ bool Smoother::try_move(VertexHandle v, const Mobility& m, const Vec3& p, const 
   if (!accept) {
     quads_.set_point(v, old_point);
     hint(v) = old_hint;
+  } else {
+    touch(v);
   }
   return accept;
 }
@@ -336,6 +381,7 @@ bool Smoother::optimize_vertex(VertexHandle v) {
   const Mobility m = mobility(v);
   if (m.freedom == Freedom::Fixed) return false;
   const std::vector<FaceHandle> faces = faces_around(v);
+  if (still_stuck(v, faces)) return false;
   std::vector<Vec3> directions;
   double step = 0;
   int edges = 0;
@@ -380,6 +426,8 @@ bool Smoother::optimize_vertex(VertexHandle v) {
     }
     if (!improved) step *= 0.5;
   }
+  if (moved) touch(v);
+  else stuck_[quads_.model_vertex(v)] = ++tick_;
   return moved;
 }
 
@@ -437,8 +485,11 @@ std::vector<FaceHandle> Smoother::replace_faces(const std::vector<FaceHandle>& o
     old_surfaces.push_back(quads_.surface(f));
     for (auto h : mesh_.fh_range(f))
       curve_of[edge_key(h)] = quads_.curve(mesh_.edge_handle(h));
+    touch_face(f);
   }
   for (FaceHandle f : old_faces) mesh_.delete_face(f, false);
+  for (const Quad& q : new_quads)
+    for (VertexHandle v : q) touch(v);
   std::vector<FaceHandle> added = add_quads(new_quads, std::vector<int>(new_quads.size(), surface), curve_of);
   if (added.empty() && add_quads(old_quads, old_surfaces, curve_of).empty())
     throw MeshingError("smooth: a local repair could not restore the faces it removed");
@@ -534,6 +585,8 @@ bool Smoother::try_hexagon_fix(VertexHandle v, HalfedgeHandle shared) {
   if (projector_.has_surface(surface)) {
     quads_.set_point(P, projector_.onto_surface(p_point, surface, hint(P)));
     quads_.set_point(R, projector_.onto_surface(r_point, surface, hint(R)));
+    touch(P);
+    touch(R);
   }
   constexpr int kRounds = 3;
   for (int round = 0; round < kRounds; ++round) {
@@ -587,8 +640,10 @@ bool Smoother::try_inner_quad_split(FaceHandle f) {
   }
   // The inner quad's size: the best of a few shrinks of Q towards its centre.
   auto place = [&](double shrink) {
-    for (int i = 0; i < 4; ++i)
+    for (int i = 0; i < 4; ++i) {
       quads_.set_point(P[i], projector_.onto_surface(centre + shrink * (mesh_.point(q[i]) - centre), surface, hint(P[i])));
+      touch(P[i]);
+    }
   };
   double best_shrink = 0.5, best_sj = -std::numeric_limits<double>::max();
   for (double shrink : {0.25, 0.4, 0.55, 0.7}) {
