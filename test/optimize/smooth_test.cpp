@@ -388,3 +388,32 @@ TEST_CASE("pairing a triangle whose three sides are one-edge curves smooths to v
   for (auto e : quads.mesh.edges()) curve_edges += quads.is_curve(e);
   CHECK(curve_edges == 6);
 }
+
+// Three grid vertices in a row, pushed 1.3 cells to the right: the last one
+// passes its right neighbour. Known limit (docs/algorithms/smoothing.md): the
+// untangling ends with one quad flipped over T0, which no single-vertex move
+// repairs; marked shouldfail until the untangling moves vertex pairs.
+TEST_CASE("a row of vertices pushed past their neighbours untangles", "[smooth][!shouldfail]") {
+  const int n = 8;
+  const double h = 1.0 / n;
+  QuadModel quads = build_model<PolyMesh>(quad_grid(n, n, false, [&](int i, int j) {
+    const bool pushed = j == 4 && i >= 3 && i <= 5;
+    return Vec3(i * h + (pushed ? 1.3 * h : 0), j * h, 0);
+  }));
+  mark(quads, rectangle_sides(1, 0, 1), rectangle_corners(0, 1, 0, 1));
+  const Model t0 = rectangle_t0(0, 1, 0, 1, 5);
+  int inverted_before = 0;
+  for (auto f : quads.mesh.faces()) inverted_before += scaled_jacobian(quads.mesh, f) <= 0;
+  REQUIRE(inverted_before == 2);
+
+  SmoothOptions options;
+  options.iterations = 0;  // the untangling step alone
+  SmoothReport report;
+  smooth_quads(quads, t0, options, &report);
+
+  CHECK(report.inverted_after == 0);
+  CHECK(min_sj(quads) > 0.5);
+  CHECK(report.inner_splits == 0);
+  CHECK(report.edges_rotated == 0);
+  CHECK(quads.mesh.n_faces() == n * n);
+}
