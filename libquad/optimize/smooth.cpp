@@ -30,12 +30,19 @@ double oriented_scaled_jacobian(const std::array<Vec3, 4>& p, const Vec3& refere
   if (!(len > 0)) return -1;
   n /= len;
   if (OpenMesh::dot(n, reference) < 0) n = -n;
+  // Side k runs from p[k] to p[k + 1]; each length is taken once.
+  std::array<Vec3, 4> side;
+  std::array<double, 4> length;
+  for (int k = 0; k < 4; ++k) {
+    side[k] = p[(k + 1) % 4] - p[k];
+    length[k] = side[k].norm();
+  }
   double sj = std::numeric_limits<double>::max();
   for (int k = 0; k < 4; ++k) {
-    const Vec3 next = p[(k + 1) % 4] - p[k], prev = p[(k + 3) % 4] - p[k];
-    const double lengths = next.norm() * prev.norm();
+    const int before = (k + 3) % 4;
+    const double lengths = length[k] * length[before];
     if (!(lengths > 0)) return -1;
-    sj = std::min(sj, OpenMesh::dot(OpenMesh::cross(next, prev), n) / lengths);
+    sj = std::min(sj, OpenMesh::dot(OpenMesh::cross(side[k], -side[before]), n) / lengths);
   }
   return sj;
 }
@@ -223,6 +230,39 @@ class Smoother {
       min_sj = std::min(min_sj, sj);
     }
   };
+  // The quads around one moving vertex, their corners read once: a trial
+  // position only rewrites the corners that are copies of the vertex.
+  struct Neighbourhood {
+    std::vector<std::array<Vec3, 4>> corners;
+    std::vector<std::array<bool, 4>> moving;
+    std::vector<Vec3> references;
+  };
+  Neighbourhood neighbourhood(VertexHandle v, const std::vector<FaceHandle>& faces) const {
+    Neighbourhood n;
+    const int model = quads_.model_vertex(v);
+    for (FaceHandle f : faces) {
+      const Quad q = quad(f);
+      std::array<Vec3, 4> corners;
+      std::array<bool, 4> moving;
+      for (int i = 0; i < 4; ++i) {
+        corners[i] = mesh_.point(q[i]);
+        moving[i] = quads_.model_vertex(q[i]) == model;
+      }
+      n.corners.push_back(corners);
+      n.moving.push_back(moving);
+      n.references.push_back(reference_[f.idx()]);
+    }
+    return n;
+  }
+  static Tangle tangle_at(Neighbourhood& n, const Vec3& p) {
+    Tangle t;
+    for (std::size_t f = 0; f < n.corners.size(); ++f) {
+      for (int i = 0; i < 4; ++i)
+        if (n.moving[f][i]) n.corners[f][i] = p;
+      t.add(n.corners[f], n.references[f]);
+    }
+    return t;
+  }
   Tangle tangle(const std::vector<FaceHandle>& faces) {
     Tangle t;
     for (FaceHandle f : faces) {
@@ -405,7 +445,8 @@ bool Smoother::optimize_vertex(VertexHandle v) {
     const Vec3 t1 = OpenMesh::cross(n, seed).normalize_cond(), t2 = OpenMesh::cross(n, t1);
     for (int k = 0; k < 8; ++k) directions.push_back(std::cos(k * M_PI / 4) * t1 + std::sin(k * M_PI / 4) * t2);
   }
-  Tangle best = tangle(faces);
+  Neighbourhood around = neighbourhood(v, faces);
+  Tangle best = tangle_at(around, mesh_.point(v));
   bool moved = false;
   constexpr int kMaxSteps = 40;
   const double min_step = step * 1e-3;
@@ -414,14 +455,14 @@ bool Smoother::optimize_vertex(VertexHandle v) {
     for (const Vec3& d : directions) {
       const Vec3 old_point = mesh_.point(v);
       const int old_hint = hint(v);
-      quads_.set_point(v, project(v, m, old_point + step * d));
-      const Tangle t = tangle(faces);
-      if (t.better_than(best) && (mesh_.point(v) - start).norm() <= radius) {
+      const Vec3 trial = project(v, m, old_point + step * d);
+      const Tangle t = tangle_at(around, trial);
+      if (t.better_than(best) && (trial - start).norm() <= radius) {
+        quads_.set_point(v, trial);
         best = t;
         improved = moved = true;
         break;
       }
-      quads_.set_point(v, old_point);
       hint(v) = old_hint;
     }
     if (!improved) step *= 0.5;
