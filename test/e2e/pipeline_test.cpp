@@ -44,10 +44,11 @@ struct Meshed {
   Stats stats;
 };
 
-Meshed mesh_file(const std::string& path, double size_rel) {
+Meshed mesh_file(const std::string& path, double size_rel, Method method = Method::frontal) {
   Meshed m;
   m.input = read_model<TriMesh>(path);
   PipelineOptions options;
+  options.method = method;
   options.size.size_rel = size_rel;
   m.quads = run_pipeline(m.input, options, m.stats);
   classify_stage(m.input, options.classify);
@@ -57,7 +58,8 @@ Meshed mesh_file(const std::string& path, double size_rel) {
 // Which bars a model is held to: all of them, except where work is still open.
 struct Bars {
   bool validity = true;  // no quad with sj <= 0
-  bool topology = true;  // surfaces, curves, sheets and distance
+  bool distance = true;  // Hausdorff distance to T0 below 0.5% of the diagonal
+  bool topology = true;  // surfaces, curves, corners and sheets
 };
 
 // The quality bars every model is held to (DESIGN.md, "Quality bars").
@@ -72,8 +74,8 @@ void check_bars(const Meshed& m, const std::string& name, Bars bars = {}) {
   } else if (q.inverted == 0 && q.sj_min > 0) {
     WARN(name << " is valid now: take it off the open list");
   }
+  if (bars.distance) CHECK(q.hausdorff_rel < 0.005);
   if (!bars.topology) return;
-  CHECK(q.hausdorff_rel < 0.005);
 
   // Topology of every surface: Euler characteristic and boundary loops.
   const auto before = surface_topology(m.input);
@@ -149,36 +151,69 @@ TEST_CASE("bundled models mesh to valid all-quad meshes", "[e2e]") {
   for (const std::string& path : models_in(LQ_SOURCE_DIR "/models")) check_bars(mesh_file(path, 0.02), path);
 }
 
-TEST_CASE("dev models mesh to valid all-quad meshes", "[e2e][dev]") {
+namespace {
+
+// Which dev models are still open for one method, and why.
+struct OpenWork {
+  std::set<std::string> validity;  // quads with sj <= 0 remain
+  std::set<std::string> distance;  // Hausdorff distance above the bar
+  std::set<std::string> topology;  // curve sheets not reproduced
+  std::set<std::string> refused;   // a valid (if defective) input refused with exit 3: a bug still open
+};
+
+// Every dev model, held to every bar except the open work listed; a listed
+// model must still mesh all-quad, and a warning says when it passes.
+void check_dev_models(Method method, const OpenWork& open) {
   const auto files = models_in(LQ_DEV_MODELS);
   if (files.empty()) {
     WARN("dev models absent: skipped");
     return;
   }
-  // Open work of the bipartite issue: on these models the direct pairing of
-  // the input triangulation still leaves 1 to 4 quads with sj <= 0 (flat
-  // quads between curves whose labels are all forced). They must still mesh
-  // all-quad with their topology; every other model is held to every bar.
-  const std::set<std::string> open_validity = {"bad_c3d_beetle.obj",      "bad_thingi10k_138207.stl",
-                                                "bad_thingi10k_73342.stl", "org_c3d_cow.obj",
-                                                "org_c3d_cheburashka.obj", "open_c3d_stanford-bunny.obj"};
-  // A defective file whose non-manifold and Moebius cuts the output does not
-  // reproduce (boundary loops 38 instead of 34): open as well.
-  const std::set<std::string> open_topology = {"bad_c3d_beetle.obj"};
   for (const std::string& path : files) {
     const std::string name = path.substr(path.find_last_of('/') + 1);
     Bars bars;
-    bars.validity = !open_validity.count(name);
-    bars.topology = !open_topology.count(name);
-    // Defective files either mesh with the same guarantees or are refused as invalid input.
+    bars.validity = !open.validity.count(name);
+    bars.distance = !open.distance.count(name);
+    bars.topology = !open.topology.count(name);
     try {
-      check_bars(mesh_file(path, 0.01), path, bars);
+      check_bars(mesh_file(path, 0.01, method), path, bars);
+      if (open.refused.count(name)) WARN(name << " meshes now: take it off the refused list");
     } catch (const InputError& e) {
       INFO(path << ": " << e.what());
-      CHECK(path.find("/bad_") != std::string::npos);
+      CHECK(open.refused.count(name));
     }
   }
 }
+
+}  // namespace
+
+TEST_CASE("dev models mesh to valid all-quad meshes: frontal method", "[e2e][dev]") {
+  // Open work of the remesh and quality issues: on these models T1 still has
+  // folds or deviates from T0 where the remesher's collapses do not check the
+  // new triangles against T0, and beetle's T1 gets an open edge off its curves.
+  OpenWork open;
+  open.validity = {"bad_c3d_teapot.obj", "bad_thingi10k_138207.stl", "cad_gmsh_t13_data.stl",
+                   "open_c3d_stanford-bunny.obj", "org_c3d_cheburashka.obj"};
+  open.distance = {"cad_gmsh_t13_data.stl", "bad_thingi10k_73342.stl"};
+  open.refused = {"bad_c3d_beetle.obj"};
+  check_dev_models(Method::frontal, open);
+}
+
+TEST_CASE("dev models mesh to valid all-quad meshes: direct method", "[e2e][dev]") {
+  // Open work of the bipartite issue: the direct pairing of the refined input
+  // still leaves quads with sj <= 0 on these (forced flat configurations and
+  // folds of the refined triangulation that smoothing does not undo).
+  OpenWork open;
+  open.validity = {"bad_thingi10k_138207.stl", "bad_thingi10k_73342.stl", "cad_gmsh_t13_data.stl",
+                   "mv_gmsh_t20_slices.msh", "open_c3d_stanford-bunny.obj"};
+  // beetle's refined T0 does not reproduce the sheets along two of its
+  // non-manifold curves, and is 0.6% of the diagonal away from T0.
+  open.distance = {"bad_c3d_beetle.obj"};
+  open.topology = {"bad_c3d_beetle.obj"};
+  check_dev_models(Method::direct, open);
+}
+
+namespace {
 
 // The same vertices and faces, in the same order.
 void check_same_mesh(const QuadModel& one, const QuadModel& piped) {
@@ -192,6 +227,8 @@ void check_same_mesh(const QuadModel& one, const QuadModel& piped) {
     for (auto v : f.vertices()) b.push_back(piped.model_vertex(v));
   CHECK(a == b);
 }
+
+}  // namespace
 
 TEST_CASE("piped stages give the mesh of quadmesh", "[e2e][pipe]") {
   const std::string dir = temp_dir();
