@@ -3,6 +3,8 @@
 #include <cmath>
 #include <deque>
 
+#include "remesh/local_ops.hpp"
+
 namespace lq {
 namespace {
 
@@ -40,7 +42,7 @@ int delaunay_flips(Model& model, const FlipOptions& options) {
     const Vec3 n1 = unit_normal(pa, pd, pc), n2 = unit_normal(pd, pb, pc);
     if ((unit_normal(pa, pb, pc) | unit_normal(pb, pa, pd)) < min_cos) continue;
     if ((n1 | n) < min_cos || (n2 | n) < min_cos) continue;
-    if (!mesh.is_flip_ok(e)) continue;
+    if (!mesh.is_flip_ok(e) || joined_elsewhere(model, c, d)) continue;
     mesh.flip(e);
     ++flips[e.idx()];
     ++total;

@@ -55,6 +55,10 @@ bool collapse_passes(const Model& model, HalfedgeHandle h, const CollapseOptions
       is_feature(model, mesh.prev_halfedge_handle(o)))
     return false;
 
+  // The edges v0-x become v1-x: none may join what another sheet already joins.
+  for (auto x : mesh.vv_range(v0))
+    if (x != v1 && !mesh.find_halfedge(v1, x).is_valid() && joined_elsewhere(model, v1, x)) return false;
+
   const FaceHandle removed[2] = {mesh.face_handle(h), mesh.face_handle(o)};
   const Vec3 p0 = mesh.point(v0), p1 = mesh.point(v1);
   const double cos_change = std::cos(options.max_normal_change * kDegree);
@@ -152,6 +156,17 @@ void collapse_keeping_curves(Model& model, HalfedgeHandle h) {
 }
 
 }  // namespace
+
+bool joined_elsewhere(const Model& model, VertexHandle a, VertexHandle b) {
+  if (!model.has_copies(a) && !model.has_copies(b)) return false;  // then only a-b itself can join them
+  const int mb = model.model_vertex(b);
+  bool joined = false;
+  model.for_each_copy(a, [&](VertexHandle c) {
+    for (auto n : model.mesh.vv_range(c))
+      if (model.model_vertex(n) == mb && !(c == a && n == b)) joined = true;
+  });
+  return joined;
+}
 
 VertexHandle split_face_at(Model& model, FaceHandle f, const Vec3& bary) {
   TriMesh& mesh = model.mesh;
@@ -286,10 +301,13 @@ bool swap_ok(const Model& model, EdgeHandle e, const SwapCheck& check, const Ref
   const FaceHandle fh = mesh.face_handle(h), fg = mesh.face_handle(g);
   if (model.surface(fh) != model.surface(fg)) return false;
   if (!mesh.is_flip_ok(e)) return false;
+  const VertexHandle vc = mesh.to_vertex_handle(mesh.next_halfedge_handle(h));
+  const VertexHandle vd = mesh.to_vertex_handle(mesh.next_halfedge_handle(g));
+  if (joined_elsewhere(model, vc, vd)) return false;
   const Vec3& a = mesh.point(mesh.from_vertex_handle(h));
   const Vec3& b = mesh.point(mesh.to_vertex_handle(h));
-  const Vec3& c = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)));
-  const Vec3& d = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(g)));
+  const Vec3& c = mesh.point(vc);
+  const Vec3& d = mesh.point(vd);
   // (a, b, c) and (b, a, d) become (a, d, c) and (d, b, c).
   if (shape_quality(a, d, c) < check.min_quality || shape_quality(d, b, c) < check.min_quality) return false;
   const Vec3 mean = (unit_normal(a, b, c) + unit_normal(b, a, d)).normalize_cond();

@@ -17,6 +17,12 @@ inline bool is_feature_edge(const Model& model, EdgeHandle e) {
   return model.is_curve(e) || model.mesh.is_boundary(e);
 }
 
+// Whether a new edge a-b would join two model vertices that some other mesh
+// edge already joins (a copy of a next to a copy of b, the edge a-b itself
+// aside): across sheets OpenMesh cannot see it, and the surface written out
+// would get a non-manifold edge (or a doubled triangle) that T0 did not have.
+bool joined_elsewhere(const Model& model, VertexHandle a, VertexHandle b);
+
 // Splits triangle f at the point with barycentric coordinates `bary` of its
 // vertices in circulator order (1 -> 3 triangles). Returns the new vertex.
 VertexHandle split_face_at(Model& model, FaceHandle f, const Vec3& bary);

@@ -1,8 +1,11 @@
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
+#include <map>
 
 #include "core/shapes.hpp"
+#include "remesh/flip.hpp"
 #include "remesh/local_ops.hpp"
 #include "remesh_checks.hpp"
 
@@ -186,4 +189,74 @@ TEST_CASE("swaps: never a curve edge, an interior diagonal of a flat square yes"
   // The 4 cell diagonals, and the 4 edges from the centre to the side midpoints,
   // whose two triangles make a parallelogram (all diagonals are parallel).
   CHECK(interior_ok == 8);
+}
+
+namespace {
+
+// Three sheets (all in the plane z = 0) on the curve a-m-b: a fan A round v
+// above it, a fan C below it, and the one triangle B = (a, m, b), whose open
+// boundary edge already joins a and b.
+struct ThreeSheets {
+  Model model;
+  VertexHandle v;
+};
+
+ThreeSheets three_sheets() {
+  MeshSoup soup;
+  const Vec3 at[] = {{0, 0, 0}, {1, -1, 0}, {2, 0, 0}, {0.2, 0.3, 0}, {2, 2, 0}, {0, 2, 0}, {1, -2, 0}};
+  for (const Vec3& p : at) soup.points.push_back(p);
+  enum { a, m, b, v, q, p, s };
+  for (auto f : {std::array<int, 3>{a, m, v}, {m, b, v}, {b, q, v}, {q, p, v}, {p, a, v},  // A
+                 {m, a, s}, {b, m, s},                                                  // C
+                 {a, m, b}})                                                            // B
+    soup.add_face(f.data(), 3);
+  ThreeSheets t{classified(soup), VertexHandle()};
+  t.v = vertex_at(t.model, at[v]);
+  return t;
+}
+
+// Non-curve edges whose two model vertices another edge joins as well: what
+// would be a non-manifold edge or a doubled triangle once written.
+int doubled_edges(const Model& model) {
+  std::map<std::pair<int, int>, int> joined;
+  for (auto e : model.mesh.edges()) {
+    if (e.deleted()) continue;
+    int i = model.model_vertex(e.v0()), j = model.model_vertex(e.v1());
+    ++joined[{std::min(i, j), std::max(i, j)}];
+  }
+  int n = 0;
+  for (auto e : model.mesh.edges()) {
+    if (e.deleted() || model.is_curve(e)) continue;
+    int i = model.model_vertex(e.v0()), j = model.model_vertex(e.v1());
+    n += joined[{std::min(i, j), std::max(i, j)}] > 1 ? 1 : 0;
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("no collapse or swap joins two vertices another sheet already joins", "[remesh]") {
+  ThreeSheets t = three_sheets();
+  REQUIRE(t.v.is_valid());
+  REQUIRE(t.model.mesh.n_faces() == 8);
+  REQUIRE(doubled_edges(t.model) == 0);
+  // Anything goes geometrically: only the topology is tested.
+  const CollapseOptions any{180, 180, 180, 0, 0};
+  const SwapCheck any_swap{180, 180, 0};
+
+  // On A, swapping m-v gives a-b: B's edge a second time, (a, m, b) twice.
+  EdgeHandle mv;
+  for (auto h : t.model.mesh.voh_range(t.v))
+    if ((t.model.mesh.point(h.to()) - Vec3(1, -1, 0)).norm() < 1e-12) mv = h.edge();
+  REQUIRE(mv.is_valid());
+  CHECK_FALSE(swap_ok(t.model, mv, any_swap));
+  CHECK(delaunay_flips(t.model, FlipOptions{180, 4}) >= 0);
+  CHECK(doubled_edges(t.model) == 0);
+
+  // v next to a: moving it onto a (the best shape) would also give a-b on A.
+  ThreeSheets c = three_sheets();
+  REQUIRE(vertex_role(c.model, c.v) == VertexRole::surface);
+  REQUIRE(collapse_vertex(c.model, c.v, any));
+  CHECK(doubled_edges(c.model) == 0);
+  CHECK(counts(c.model).faces == 6);
 }
