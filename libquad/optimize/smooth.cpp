@@ -85,6 +85,7 @@ class Smoother {
   void untangle();
   void rotate_edges();
   void split_low_quads();
+  void jump_out_of_tangles();
 
   // Positions and projection hints, to revert a whole pass.
   struct Snapshot {
@@ -286,6 +287,7 @@ class Smoother {
   bool try_move(VertexHandle v, const Mobility& m, const Vec3& p, const std::vector<FaceHandle>& faces,
                 const Tangle& before);
   bool optimize_vertex(VertexHandle v);
+  bool try_jump(const std::vector<VertexHandle>& movers);
 
   std::vector<FaceHandle> replace_faces(const std::vector<FaceHandle>& old_faces, const std::vector<Quad>& new_quads,
                                         int surface);
@@ -716,6 +718,68 @@ void Smoother::split_low_quads() {
     if (!mesh_.status(f).deleted() && face_sj(f) < options_.sj_floor) report_.inner_splits += try_inner_quad_split(f);
 }
 
+// Moves `movers` to the centres of their neighbours (in turn), optimises
+// them from there, and keeps the result when the quads around them end with
+// fewer inverted, then folded, quads and no lower minimum sj; otherwise puts
+// them back. Returns whether it kept the move.
+bool Smoother::try_jump(const std::vector<VertexHandle>& movers) {
+  std::set<FaceHandle> region;
+  for (VertexHandle v : movers)
+    for (FaceHandle g : faces_around(v)) region.insert(g);
+  const std::vector<FaceHandle> faces(region.begin(), region.end());
+  const Tangle before = tangle(faces);
+  std::vector<Vec3> old_points;
+  std::vector<int> old_hints;
+  for (VertexHandle v : movers) {
+    old_points.push_back(mesh_.point(v));
+    old_hints.push_back(hint(v));
+    const Mobility m = mobility(v);
+    if (Vec3 centre; laplacian_target(v, m, centre)) quads_.set_point(v, project(v, m, centre));
+    touch(v);
+  }
+  for (VertexHandle v : movers) optimize_vertex(v);
+  const Tangle after = tangle(faces);
+  const bool untangles = after.inverted < before.inverted ||
+                         (after.inverted == before.inverted && after.folded < before.folded);
+  if (untangles && after.min_sj >= before.min_sj) return true;
+  for (std::size_t i = 0; i < movers.size(); ++i) {
+    quads_.set_point(movers[i], old_points[i]);
+    hint(movers[i]) = old_hints[i];
+    touch(movers[i]);
+  }
+  return false;
+}
+
+// Last, each quad still at sj <= 0 has its free vertices jump to the centres
+// of their neighbours, all at once and else one by one: a position the
+// compass search may not reach, since every small step from a tangle can keep
+// a quad inverted, and a quad collapsed onto a line stays flat whichever
+// single corner moves (the other three stay collinear). A jump never lowers
+// the minimum sj around it, so the global minimum never drops.
+void Smoother::jump_out_of_tangles() {
+  update_reference_normals();
+  for (int round = 0; round < options_.untangle_rounds; ++round) {
+    std::vector<FaceHandle> tangled;
+    for (auto f : mesh_.faces())
+      if (face_sj(f) <= 0) tangled.push_back(f);
+    int jumps = 0;
+    for (FaceHandle f : tangled) {
+      if (mesh_.status(f).deleted() || face_sj(f) > 0) continue;
+      std::vector<VertexHandle> movers;
+      for (auto v : mesh_.fv_range(f))
+        if (mobility(v).freedom != Freedom::Fixed) movers.push_back(v);
+      if (movers.size() > 1 && try_jump(movers)) {
+        ++jumps;
+        continue;
+      }
+      for (VertexHandle v : movers) jumps += try_jump({v});
+    }
+    report_.vertices_untangled += jumps;
+    if (jumps == 0) return;
+    update_reference_normals();
+  }
+}
+
 // The quads Q and N on either side of `shared` form a hexagon H0..H5 (H0 the
 // end of shared, Q = H0..H3, N = H3, H4, H5, H0). Its other two splits into
 // two quads, along H1-H4 or H2-H5, keep every edge joining opposite labels
@@ -851,6 +915,7 @@ void smooth_quads(QuadModel& quads, const Model& t0, const SmoothOptions& option
     smoother.rotate_edges();
     smoother.untangle();
     smoother.split_low_quads();
+    smoother.jump_out_of_tangles();
   }
   smoother.update_reference_normals();
   r.sj_min_after = smoother.global_min_sj();

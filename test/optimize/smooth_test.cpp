@@ -390,10 +390,10 @@ TEST_CASE("pairing a triangle whose three sides are one-edge curves smooths to v
 }
 
 // Three grid vertices in a row, pushed 1.3 cells to the right: the last one
-// passes its right neighbour. Known limit (docs/algorithms/smoothing.md): the
-// untangling ends with one quad flipped over T0, which no single-vertex move
-// repairs; marked shouldfail until the untangling moves vertex pairs.
-TEST_CASE("a row of vertices pushed past their neighbours untangles", "[smooth][!shouldfail]") {
+// passes its right neighbour and both quads at it are bow ties. The compass
+// search alone ends with one of them collapsed onto a line (sj 0), which no
+// single-vertex move repairs; the joint jump of its free corners does.
+TEST_CASE("a row of vertices pushed past their neighbours untangles", "[smooth]") {
   const int n = 8;
   const double h = 1.0 / n;
   QuadModel quads = build_model<PolyMesh>(quad_grid(n, n, false, [&](int i, int j) {
