@@ -170,10 +170,15 @@ class Remesher {
     }
   }
 
-  // Barycentric coordinates of p in the plane of triangle f (vertices in circulator order).
-  std::array<double, 3> barycentric(FaceHandle f, const Vec3& p, std::array<VertexHandle, 3>& v) const {
-    int k = 0;
-    for (auto u : mesh_.fv_range(f)) v[k++] = u;
+  // Barycentric coordinates of p in the plane of triangle f, for its vertices
+  // v in circulator order; side[i] is the halfedge of f opposite v[i].
+  std::array<double, 3> barycentric(FaceHandle f, const Vec3& p, std::array<VertexHandle, 3>& v,
+                                    std::array<HalfedgeHandle, 3>& side) const {
+    HalfedgeHandle h = mesh_.halfedge_handle(f);
+    for (int k = 0; k < 3; ++k, h = mesh_.next_halfedge_handle(h)) {
+      v[k] = mesh_.to_vertex_handle(h);
+      side[(k + 1) % 3] = h;  // h runs from v[k - 1] to v[k]
+    }
     const Vec3 &a = mesh_.point(v[0]), &b = mesh_.point(v[1]), &c = mesh_.point(v[2]);
     const Vec3 n = (b - a) % (c - a);
     const double n2 = n.sqrnorm();
@@ -182,15 +187,19 @@ class Remesher {
     return {la, lb, 1 - la - lb};
   }
 
-  // The current triangle inside T0 face `parent` that holds p: a walk from
-  // the face that kept parent's handle, staying inside parent, with a scan of
-  // all its pieces when the walk does not settle.
-  FaceHandle locate(FaceHandle parent, const Vec3& p) const {
+  // The current triangle inside T0 face `parent` that holds p: a walk that
+  // stays inside parent, from the piece the last point of parent fell in
+  // (points come face by face), with a scan of parent's pieces when the walk
+  // does not settle.
+  FaceHandle locate(FaceHandle parent, const Vec3& p) {
     std::array<VertexHandle, 3> v;
-    FaceHandle f = parent;
-    const int limit = 64 + static_cast<int>(std::sqrt(double(mesh_.n_faces())));
+    std::array<HalfedgeHandle, 3> side;
+    FaceHandle& start = last_piece_[parent.idx()];
+    FaceHandle f = start.is_valid() ? start : parent;
+    const std::vector<FaceHandle>& pieces = pieces_[parent.idx()];
+    const int limit = 64 + static_cast<int>(std::sqrt(double(pieces.size())));
     for (int step = 0; step < limit; ++step) {
-      const std::array<double, 3> l = barycentric(f, p, v);
+      const std::array<double, 3> l = barycentric(f, p, v, side);
       // Step across an edge whose coordinate is negative, staying inside parent:
       // the most negative one, or on odd steps the first in turn, which breaks cycles.
       int next = -1;
@@ -198,37 +207,49 @@ class Remesher {
       for (int k = 0; k < 3; ++k) {
         const int i = (k + step) % 3;
         if (l[i] >= -1e-12 || (next >= 0 && (step % 2 == 1 || l[i] >= l[next]))) continue;
-        const HalfedgeHandle h = mesh_.opposite_halfedge_handle(mesh_.find_halfedge(v[(i + 1) % 3], v[(i + 2) % 3]));
+        const HalfedgeHandle h = mesh_.opposite_halfedge_handle(side[i]);
         const FaceHandle g = mesh_.face_handle(h);
         if (!g.is_valid() || mesh_.property(face_t0_, g) != parent.idx()) continue;
         next = i;
         across = h;
       }
-      if (next < 0) return f;
+      if (next < 0) return start = f;
       f = mesh_.face_handle(across);
     }
     FaceHandle best = parent;
     double best_min = -std::numeric_limits<double>::max();
-    for (auto g : mesh_.faces()) {
-      if (mesh_.property(face_t0_, g) != parent.idx()) continue;
-      const std::array<double, 3> l = barycentric(g, p, v);
+    for (FaceHandle g : pieces) {
+      const std::array<double, 3> l = barycentric(g, p, v, side);
       const double m = std::min({l[0], l[1], l[2]});
       if (m > best_min) {
         best_min = m;
         best = g;
       }
     }
-    return best;
+    return start = best;
+  }
+
+  // The faces a split made (appended after `first`) join the pieces of their T0 face.
+  void record_pieces(std::size_t first) {
+    for (std::size_t i = first; i < mesh_.n_faces(); ++i) {
+      const FaceHandle g(static_cast<int>(i));
+      pieces_[mesh_.property(face_t0_, g)].push_back(g);
+    }
   }
 
   void insert_surface_points() {
+    pieces_.assign(t0_corners_.size(), {});
+    last_piece_.assign(t0_corners_.size(), FaceHandle());
     std::array<VertexHandle, 3> v;
+    std::array<HalfedgeHandle, 3> side;
     for (const GeneratedPoint& gp : points_.points) {
+      record_pieces(faces_seen_);
+      faces_seen_ = mesh_.n_faces();
       if (gp.kind != PointKind::surface) continue;
       const auto& c = t0_corners_[gp.face.idx()];
       const Vec3 p = gp.bary[0] * c[0] + gp.bary[1] * c[1] + gp.bary[2] * c[2];
       const FaceHandle f = locate(gp.face, p);
-      std::array<double, 3> l = barycentric(f, p, v);
+      std::array<double, 3> l = barycentric(f, p, v, side);
       for (double& x : l) x = std::max(x, 0.0);
       const double sum = l[0] + l[1] + l[2];
       for (double& x : l) x = sum > 0 ? x / sum : 1.0 / 3;
@@ -254,7 +275,7 @@ class Remesher {
       for (int i = 1; i < 3; ++i)
         if (l[i] * area2 / opposite_length[i] < l[edge] * area2 / opposite_length[edge]) edge = i;
       const double edge_distance = opposite_length[edge] > 0 ? l[edge] * area2 / opposite_length[edge] : 0;
-      const HalfedgeHandle h = mesh_.find_halfedge(v[(edge + 1) % 3], v[(edge + 2) % 3]);
+      const HalfedgeHandle h = side[edge];
       if (edge_distance <= eps && !is_feature_edge(model_, mesh_.edge_handle(h))) {
         // The foot of the perpendicular (the point moves by edge_distance only).
         const Vec3 a = mesh_.point(v[(edge + 1) % 3]), b = mesh_.point(v[(edge + 2) % 3]);
@@ -430,6 +451,9 @@ class Remesher {
   OpenMesh::FPropHandleT<int> face_t0_;    // the T0 face this triangle was cut from (or began as)
   std::vector<std::array<Vec3, 3>> t0_corners_;
   std::vector<Vec3> t0_normals_;
+  std::vector<std::vector<FaceHandle>> pieces_;  // per T0 face: the faces cut from it (while inserting)
+  std::vector<FaceHandle> last_piece_;           // per T0 face: where its last point fell
+  std::size_t faces_seen_ = 0;                   // faces already in pieces_
   ReferenceNormal reference_;
   double diagonal_ = 0;
   RemeshReport report_;
