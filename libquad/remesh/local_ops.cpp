@@ -40,7 +40,7 @@ struct ChangedFace {
 // Whether collapsing h (from v0 onto v1, one sheet) keeps the sheet valid and
 // sound by `options`; `quality` gets the worst shape among the changed triangles.
 bool collapse_passes(const Model& model, HalfedgeHandle h, const CollapseOptions& options,
-                     const ReferenceNormal& reference, double& quality) {
+                     const ReferenceNormal& reference, const ReferenceFit& fit, double& quality) {
   const TriMesh& mesh = model.mesh;
   // is_collapse_ok is not const in OpenMesh, but only reads.
   if (!const_cast<TriMesh&>(mesh).is_collapse_ok(h)) return false;
@@ -70,11 +70,14 @@ bool collapse_passes(const Model& model, HalfedgeHandle h, const CollapseOptions
   double distance2 = std::numeric_limits<double>::infinity();
   for (auto f : mesh.vf_range(v0)) {
     if (f == removed[0] || f == removed[1]) continue;
-    Vec3 before[3], after[3];
+    Vec3 before[3];
+    std::array<Vec3, 3> after;
+    std::array<VertexHandle, 3> corner;
     int k = 0;
     for (auto u : mesh.fv_range(f)) {
       before[k] = mesh.point(u);
       after[k] = u == v0 ? p1 : before[k];
+      corner[k] = u == v0 ? v1 : u;
       ++k;
     }
     const double q = shape_quality(after[0], after[1], after[2]);
@@ -90,6 +93,7 @@ bool collapse_passes(const Model& model, HalfedgeHandle h, const CollapseOptions
     if (options.max_distance > 0)
       distance2 = std::min(distance2, (closest_point_on_triangle(p0, after[0], after[1], after[2]) - p0).sqrnorm());
     changed.push_back({f, n0, n1});
+    if (fit && !fit(after, corner)) return false;
   }
   if (options.max_distance > 0 && distance2 > options.max_distance * options.max_distance) return false;
 
@@ -246,7 +250,8 @@ VertexRole vertex_role(const Model& model, VertexHandle v) {
   return VertexRole::surface;
 }
 
-bool collapse_vertex(Model& model, VertexHandle v, const CollapseOptions& options, const ReferenceNormal& reference) {
+bool collapse_vertex(Model& model, VertexHandle v, const CollapseOptions& options, const ReferenceNormal& reference,
+                     const ReferenceFit& fit) {
   TriMesh& mesh = model.mesh;
   if (mesh.status(v).deleted()) return false;
   const VertexRole role = vertex_role(model, v);
@@ -278,7 +283,7 @@ bool collapse_vertex(Model& model, VertexHandle v, const CollapseOptions& option
     bool ok = true;
     for (HalfedgeHandle h : candidates[i]) {
       double q = 0;
-      if (!collapse_passes(model, h, options, reference, q)) {
+      if (!collapse_passes(model, h, options, reference, fit, q)) {
         ok = false;
         break;
       }
@@ -294,7 +299,8 @@ bool collapse_vertex(Model& model, VertexHandle v, const CollapseOptions& option
   return true;
 }
 
-bool swap_ok(const Model& model, EdgeHandle e, const SwapCheck& check, const ReferenceNormal& reference) {
+bool swap_ok(const Model& model, EdgeHandle e, const SwapCheck& check, const ReferenceNormal& reference,
+             const ReferenceFit& fit) {
   const TriMesh& mesh = model.mesh;
   if (is_feature_edge(model, e)) return false;
   const HalfedgeHandle h = mesh.halfedge_handle(e, 0), g = mesh.halfedge_handle(e, 1);
@@ -320,6 +326,10 @@ bool swap_ok(const Model& model, EdgeHandle e, const SwapCheck& check, const Ref
       const Vec3 r = reference(f);
       if (r.sqrnorm() > 0 && ((n1 | r) < cos_reference || (n2 | r) < cos_reference)) return false;
     }
+  }
+  if (fit) {
+    const VertexHandle va = mesh.from_vertex_handle(h), vb = mesh.to_vertex_handle(h);
+    if (!fit({a, d, c}, {va, vd, vc}) || !fit({d, b, c}, {vd, vb, vc})) return false;
   }
   return true;
 }

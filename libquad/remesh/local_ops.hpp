@@ -6,6 +6,7 @@
 // Deleted elements stay until lq::compact.
 #pragma once
 
+#include <array>
 #include <functional>
 
 #include "core/model.hpp"
@@ -63,14 +64,21 @@ struct CollapseOptions {
 // The reference normal (unit) of a face, or a zero vector for none.
 using ReferenceNormal = std::function<Vec3(FaceHandle)>;
 
+// Whether a triangle with these corner positions and vertices (after the
+// operation) fits the reference surface (T0): close to it, not folded against it.
+using ReferenceFit = std::function<bool(const std::array<Vec3, 3>& corner, const std::array<VertexHandle, 3>& vertex)>;
+
 // Removes v (with every copy on other sheets) by collapsing one of its edges
 // onto a neighbour: any neighbour for a surface vertex, one of its two curve
 // neighbours for a curve vertex (the same one on every sheet), never a fixed
 // vertex. Each candidate must pass OpenMesh's topological test and the checks
 // of `options` on every sheet; the one whose worst changed triangle has the
-// best shape wins. Returns false (and changes nothing) when none passes.
+// best shape wins. With `fit`, every changed triangle must fit too: the
+// removed vertex alone does not bound how far a coarse fan leaves a curved T0,
+// and the T0 face a triangle was cut from need not be the one under it.
+// Returns false (and changes nothing) when none passes.
 bool collapse_vertex(Model& model, VertexHandle v, const CollapseOptions& options = {},
-                     const ReferenceNormal& reference = {});
+                     const ReferenceNormal& reference = {}, const ReferenceFit& fit = {});
 
 struct SwapCheck {
   // The two triangles after the swap keep their normals within this many
@@ -82,7 +90,9 @@ struct SwapCheck {
 };
 
 // Whether the non-feature edge e can be swapped: topologically (OpenMesh's
-// test, both triangles on one surface) and geometrically by `check`.
-bool swap_ok(const Model& model, EdgeHandle e, const SwapCheck& check = {}, const ReferenceNormal& reference = {});
+// test, both triangles on one surface) and geometrically by `check`, and with
+// `fit` both new triangles fit the reference surface.
+bool swap_ok(const Model& model, EdgeHandle e, const SwapCheck& check = {}, const ReferenceNormal& reference = {},
+             const ReferenceFit& fit = {});
 
 }  // namespace lq

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "quality/triangle_tree.hpp"
 #include "remesh/flip.hpp"
 
 namespace lq {
@@ -57,6 +58,16 @@ class Remesher {
       t0_normals_[f.idx()] = ((c[1] - c[0]) % (c[2] - c[0])).normalize_cond();
     }
     reference_ = [this](FaceHandle f) { return t0_normals_[mesh_.property(face_t0_, f)]; };
+    t0_adjacent_.resize(mesh_.n_faces());
+    for (auto f : mesh_.faces()) {
+      int k = 0;
+      for (auto h : mesh_.fh_range(f)) {
+        const FaceHandle g = mesh_.face_handle(mesh_.opposite_halfedge_handle(h));
+        t0_adjacent_[f.idx()][k++] = g.is_valid() ? g.idx() : -1;
+      }
+    }
+    fit_ = [this](const std::array<Vec3, 3>& p, const std::array<VertexHandle, 3>& v) { return fits_t0(p, v); };
+    cos_fit_ = std::cos(options.collapse.max_reference_angle * kDegree);
     collapse_ = options.collapse;
     collapse_.max_distance = options.max_distance_rel * diagonal_;
   }
@@ -98,6 +109,43 @@ class Remesher {
           break;
       }
     }
+  }
+
+  double t0_face_distance(const Vec3& p, int face) const {
+    const auto& c = t0_corners_[face];
+    return (closest_point_on_triangle(p, c[0], c[1], c[2]) - p).norm();
+  }
+
+  // Whether a triangle (corners p, vertices v) lies within the distance bar of
+  // T0 at its centroid and within the reference angle of the T0 face nearest
+  // to it there. That face is sought from the T0 faces of its vertices by
+  // steps to a nearer neighbour (T0 can be finer than T1), so the distance is
+  // an upper bound.
+  bool fits_t0(const std::array<Vec3, 3>& p, const std::array<VertexHandle, 3>& v) const {
+    constexpr int kMaxSteps = 32;
+    const Vec3 centroid = (p[0] + p[1] + p[2]) / 3;
+    double best = std::numeric_limits<double>::infinity();
+    int nearest = -1;
+    for (VertexHandle u : v) {
+      const int f = mesh_.property(vertex_t0_, u);
+      if (f < 0) continue;
+      const double d = t0_face_distance(centroid, f);
+      if (d < best) best = d, nearest = f;
+    }
+    for (int step = 0; step < kMaxSteps && nearest >= 0; ++step) {
+      int next = -1;
+      for (int g : t0_adjacent_[nearest]) {
+        if (g < 0) continue;
+        const double d = t0_face_distance(centroid, g);
+        if (d < best) best = d, next = g;
+      }
+      if (next < 0) break;
+      nearest = next;
+    }
+    if (nearest < 0) return true;
+    if (best > collapse_.max_distance) return false;
+    const Vec3 n = ((p[1] - p[0]) % (p[2] - p[0])).normalize_cond();
+    return (n | t0_normals_[nearest]) >= cos_fit_;
   }
 
   bool is_original(VertexHandle v) const { return mesh_.property(original_, v) != 0; }
@@ -327,7 +375,7 @@ class Remesher {
       int removed = 0;
       for (VertexRole role : {VertexRole::curve, VertexRole::surface})
         for (VertexHandle v : originals(role))
-          if (!mesh_.status(v).deleted() && collapse_vertex(model_, v, collapse_, reference_)) ++removed;
+          if (!mesh_.status(v).deleted() && collapse_vertex(model_, v, collapse_, reference_, fit_)) ++removed;
       report_.collapses += removed;
       if (removed == 0 && pass > 0) break;
       report_.swaps += delaunay_flips(model_);
@@ -350,7 +398,7 @@ class Remesher {
         for (int round = 0; round < limit && mesh_.valence(v) > 3; ++round) {
           EdgeHandle chosen;
           for (auto h : mesh_.voh_range(v))
-            if (swap_ok(model_, h.edge(), options_.swap, reference_)) {
+            if (swap_ok(model_, h.edge(), options_.swap, reference_, fit_)) {
               chosen = h.edge();
               break;
             }
@@ -413,7 +461,7 @@ class Remesher {
       queue.pop_front();
       queued[e.idx()] = 0;
       if (swaps_of[e.idx()] >= options_.max_swaps_per_edge || is_feature_edge(model_, e)) continue;
-      if (swap_gain(e) <= 1e-6 || !swap_ok(model_, e, options_.swap, reference_)) continue;
+      if (swap_gain(e) <= 1e-6 || !swap_ok(model_, e, options_.swap, reference_, fit_)) continue;
       mesh_.flip(e);
       ++swaps_of[e.idx()];
       ++total;
@@ -454,7 +502,10 @@ class Remesher {
   std::vector<std::vector<FaceHandle>> pieces_;  // per T0 face: the faces cut from it (while inserting)
   std::vector<FaceHandle> last_piece_;           // per T0 face: where its last point fell
   std::size_t faces_seen_ = 0;                   // faces already in pieces_
+  std::vector<std::array<int, 3>> t0_adjacent_;  // per T0 face: its neighbours across its edges (-1: none)
   ReferenceNormal reference_;
+  ReferenceFit fit_;
+  double cos_fit_ = 0;
   double diagonal_ = 0;
   RemeshReport report_;
 };
