@@ -35,12 +35,17 @@ bool is_feature(const Model& model, HalfedgeHandle h) { return is_feature_edge(m
 struct ChangedFace {
   FaceHandle face;
   Vec3 normal_before, normal_after;
+  std::array<Vec3, 3> corner;          // positions after
+  std::array<VertexHandle, 3> vertex;  // vertices after
 };
 
 // Whether collapsing h (from v0 onto v1, one sheet) keeps the sheet valid and
-// sound by `options`; `quality` gets the worst shape among the changed triangles.
+// sound by `options` and beats `must_beat` (the best other candidate's worst
+// shape); `quality` gets the worst shape among the changed triangles. The
+// costly fit to the reference comes last, for a winner only.
 bool collapse_passes(const Model& model, HalfedgeHandle h, const CollapseOptions& options,
-                     const ReferenceNormal& reference, const ReferenceFit& fit, double& quality) {
+                     const ReferenceNormal& reference, const ReferenceFit& fit, double must_beat,
+                     double& quality) {
   const TriMesh& mesh = model.mesh;
   // is_collapse_ok is not const in OpenMesh, but only reads.
   if (!const_cast<TriMesh&>(mesh).is_collapse_ok(h)) return false;
@@ -92,9 +97,9 @@ bool collapse_passes(const Model& model, HalfedgeHandle h, const CollapseOptions
     }
     if (options.max_distance > 0)
       distance2 = std::min(distance2, (closest_point_on_triangle(p0, after[0], after[1], after[2]) - p0).sqrnorm());
-    changed.push_back({f, n0, n1});
-    if (fit && !fit(after, corner)) return false;
+    changed.push_back({f, n0, n1, after, corner});
   }
+  if (quality <= must_beat) return false;
   if (options.max_distance > 0 && distance2 > options.max_distance * options.max_distance) return false;
 
   auto normals_of = [&](FaceHandle f, Vec3& before, Vec3& after) {
@@ -128,6 +133,9 @@ bool collapse_passes(const Model& model, HalfedgeHandle h, const CollapseOptions
       if (dot_after < cos_fold && dot_after < (c.normal_before | g_before) - 1e-9) return false;
     }
   }
+  if (fit)
+    for (const ChangedFace& c : changed)
+      if (!fit(c.corner, c.vertex)) return false;
   return true;
 }
 
@@ -283,7 +291,7 @@ bool collapse_vertex(Model& model, VertexHandle v, const CollapseOptions& option
     bool ok = true;
     for (HalfedgeHandle h : candidates[i]) {
       double q = 0;
-      if (!collapse_passes(model, h, options, reference, fit, q)) {
+      if (!collapse_passes(model, h, options, reference, fit, best_quality, q)) {
         ok = false;
         break;
       }
