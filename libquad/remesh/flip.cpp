@@ -3,8 +3,6 @@
 #include <cmath>
 #include <deque>
 
-#include "remesh/local_ops.hpp"
-
 namespace lq {
 namespace {
 
@@ -17,7 +15,7 @@ Vec3 unit_normal(const Vec3& a, const Vec3& b, const Vec3& c) { return ((b - a) 
 
 }  // namespace
 
-int delaunay_flips(Model& model, const FlipOptions& options) {
+int delaunay_flips(Model& model, const FlipOptions& options, const ReferenceFit& fit) {
   TriMesh& mesh = model.mesh;
   const double min_cos = std::cos(options.max_normal_angle * M_PI / 180.0);
   std::vector<int> flips(mesh.n_edges(), 0);
@@ -43,6 +41,7 @@ int delaunay_flips(Model& model, const FlipOptions& options) {
     if ((unit_normal(pa, pb, pc) | unit_normal(pb, pa, pd)) < min_cos) continue;
     if ((n1 | n) < min_cos || (n2 | n) < min_cos) continue;
     if (!mesh.is_flip_ok(e) || joined_elsewhere(model, c, d)) continue;
+    if (fit && (!fit({pa, pd, pc}, {a, d, c}) || !fit({pd, pb, pc}, {d, b, c}))) continue;
     mesh.flip(e);
     ++flips[e.idx()];
     ++total;

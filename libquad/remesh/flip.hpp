@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/model.hpp"
+#include "remesh/local_ops.hpp"
 
 namespace lq {
 
@@ -14,8 +15,9 @@ struct FlipOptions {
   int max_flips_per_edge = 4;
 };
 
-// Swaps non-curve edges whose opposite angles sum to more than 180 degrees.
+// Swaps non-curve edges whose opposite angles sum to more than 180 degrees,
+// with `fit` only where both new triangles fit the reference surface.
 // Never swaps a curve edge; returns the number of swaps.
-int delaunay_flips(Model& model, const FlipOptions& options = {});
+int delaunay_flips(Model& model, const FlipOptions& options = {}, const ReferenceFit& fit = {});
 
 }  // namespace lq

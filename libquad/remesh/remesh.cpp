@@ -78,7 +78,7 @@ class Remesher {
     insert_corner_and_curve_points();
     insert_surface_points();
     count_originals();
-    report_.swaps += delaunay_flips(model_);
+    report_.swaps += delaunay_flips(model_, {}, fit_);
     remove_originals();
     label_kept_originals();
     report_.quality_swaps = quality_swaps();
@@ -378,7 +378,7 @@ class Remesher {
           if (!mesh_.status(v).deleted() && collapse_vertex(model_, v, collapse_, reference_, fit_)) ++removed;
       report_.collapses += removed;
       if (removed == 0 && pass > 0) break;
-      report_.swaps += delaunay_flips(model_);
+      report_.swaps += delaunay_flips(model_, {}, fit_);
       report_.swaps += unlock_swaps();
     }
     report_.originals_removed = report_.originals - count_left();
