@@ -1,7 +1,8 @@
 // The remesher on every dev model with the real points (classify, field,
 // generate_points at the default size, 1% of the diagonal): T1 keeps every
 // property of check_t1, at least 99% of T0's vertices go. Prints one line a
-// model (removed fraction, seconds per output vertex).
+// model (removed fraction, seconds per output vertex, both sides of the
+// Hausdorff distance).
 #include <catch2/catch.hpp>
 
 #include <chrono>
@@ -46,8 +47,8 @@ TEST_CASE("the remesher on the dev models with the generated points", "[remesh][
     WARN("skipped: no dev models at " LQ_DEV_MODELS);
     return;
   }
-  std::printf("%-32s %8s %8s %8s %9s %7s %6s %10s\n", "model", "T0 v", "points", "T1 v", "removed", "passes",
-              "s", "us/vertex");
+  std::printf("%-32s %8s %8s %8s %9s %7s %6s %10s %9s %9s\n", "model", "T0 v", "points", "T1 v", "removed",
+              "passes", "s", "us/vertex", "H 1->0 %", "H 0->1 %");
   for (const std::string& name : models) {
     {
       Model t0;
@@ -67,9 +68,12 @@ TEST_CASE("the remesher on the dev models with the generated points", "[remesh][
       const RemeshResult result = remesh_to_points(t1, points);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const RemeshReport& r = result.report;
-      std::printf("%-32s %8d %8d %8d %8.2f%% %7d %6.2f %10.1f\n", name.c_str(), t0.num_model_vertices, r.points,
-                  t1.num_model_vertices, 100 * r.removed_fraction(), r.passes, seconds,
-                  1e6 * seconds / std::max(1, t1.num_model_vertices));
+      // Both sides of the Hausdorff distance, in % of the diagonal (the bar is 0.2).
+      const HausdorffDistance h = hausdorff_distance(t1.mesh, t0.mesh);
+      const double to_percent = 100 / diagonal(t0.mesh);
+      std::printf("%-32s %8d %8d %8d %8.2f%% %7d %6.2f %10.1f %9.3f %9.3f\n", name.c_str(), t0.num_model_vertices,
+                  r.points, t1.num_model_vertices, 100 * r.removed_fraction(), r.passes, seconds,
+                  1e6 * seconds / std::max(1, t1.num_model_vertices), h.a_to_b * to_percent, h.b_to_a * to_percent);
       std::fflush(stdout);
       INFO(name);
       check_t1(t0, t1, points, result, {false, 0.99, 0.8});
