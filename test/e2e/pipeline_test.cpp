@@ -201,14 +201,16 @@ void check_dev_models(Method method, const OpenWork& open) {
 }  // namespace
 
 TEST_CASE("dev models mesh to valid all-quad meshes: frontal method", "[e2e][dev]") {
-  // Open work of the remesh and quality issues: on these models T1 still has
-  // folds or deviates from T0 where the remesher's collapses do not check the
-  // new triangles against T0, and beetle's T1 gets an open edge off its curves.
+  // Open work of the remesh and quality issues: on these models pairing T1
+  // leaves quads that smoothing does not untangle (poorly right-angled T1 near
+  // high-valence vertices), T1 deviates from T0 beyond the bar, and beetle
+  // does not reproduce the sheets along two non-manifold curves (as under the
+  // direct method).
   OpenWork open;
-  open.validity = {"bad_c3d_teapot.obj", "bad_thingi10k_138207.stl", "cad_gmsh_t13_data.stl",
-                   "open_c3d_stanford-bunny.obj", "org_c3d_cheburashka.obj"};
-  open.distance = {"cad_gmsh_t13_data.stl", "bad_thingi10k_73342.stl"};
-  open.refused = {"bad_c3d_beetle.obj"};
+  open.validity = {"bad_c3d_beetle.obj", "bad_c3d_teapot.obj", "bad_thingi10k_138207.stl",
+                   "cad_gmsh_t13_data.stl", "open_c3d_stanford-bunny.obj", "org_c3d_cheburashka.obj"};
+  open.distance = {"bad_c3d_beetle.obj", "cad_gmsh_t13_data.stl", "bad_thingi10k_73342.stl"};
+  open.topology = {"bad_c3d_beetle.obj"};
   check_dev_models(Method::frontal, open);
 }
 
