@@ -1,31 +1,12 @@
 #include "field/field_records.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <sstream>
 
 #include "core/error.hpp"
+#include "core/records.hpp"
 
 namespace lq {
 namespace {
-
-std::string format_number(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", x);
-  return buffer;
-}
-
-std::vector<std::string> words_of(const std::string& line) {
-  std::istringstream in(line);
-  std::vector<std::string> words;
-  for (std::string w; in >> w;) words.push_back(w);
-  return words;
-}
-
-std::string keyword_of(const std::string& line) {
-  const std::vector<std::string> w = words_of(line);
-  return w.empty() ? std::string() : w[0];
-}
 
 // The first copy of every model vertex.
 std::vector<VertexHandle> representatives(const Model& model) {
@@ -33,14 +14,6 @@ std::vector<VertexHandle> representatives(const Model& model) {
   for (auto v : model.mesh.vertices())
     if (!v.deleted() && !rep.at(model.model_vertex(v)).is_valid()) rep[model.model_vertex(v)] = v;
   return rep;
-}
-
-double number(const std::string& word, const std::string& where) {
-  char* end = nullptr;
-  const double value = std::strtod(word.c_str(), &end);
-  if (end == word.c_str() || *end != '\0' || !std::isfinite(value))
-    throw InputError(where + ": '" + word + "' is not a number");
-  return value;
 }
 
 }  // namespace
@@ -51,8 +24,8 @@ std::vector<std::string> cross_field_records(const CrossField& field, const Mode
   for (std::size_t m = 0; m < rep.size(); ++m) {
     if (!rep[m].is_valid()) continue;
     const Vec3 d = field.direction(rep[m]);
-    records.push_back("cross " + std::to_string(m) + " " + format_number(d[0]) + " " + format_number(d[1]) + " " +
-                      format_number(d[2]));
+    records.push_back("cross " + std::to_string(m) + " " + record_syntax::format(d[0]) + " " + record_syntax::format(d[1]) + " " +
+                      record_syntax::format(d[2]));
   }
   for (const Singularity& s : field.singularities())
     records.push_back(s.face.is_valid()
@@ -66,7 +39,7 @@ std::vector<std::string> size_field_records(const SizeField& sizes, const Model&
   std::vector<std::string> records;
   const std::vector<VertexHandle> rep = representatives(model);
   for (std::size_t m = 0; m < rep.size(); ++m)
-    if (rep[m].is_valid()) records.push_back("size " + std::to_string(m) + " " + format_number(sizes.at(rep[m])));
+    if (rep[m].is_valid()) records.push_back("size " + std::to_string(m) + " " + record_syntax::format(sizes.at(rep[m])));
   return records;
 }
 
@@ -75,13 +48,13 @@ CrossField cross_field_from_records(const std::vector<std::string>& records, con
   std::vector<Vec3> by_model(model.num_model_vertices, Vec3(0, 0, 0));
   std::vector<char> seen(model.num_model_vertices, 0);
   for (std::size_t n = 0; n < records.size(); ++n) {
-    const std::vector<std::string> w = words_of(records[n]);
+    const std::vector<std::string> w = record_syntax::words(records[n]);
     if (w.empty() || w[0] != "cross") continue;
     const std::string where = name + ": line " + std::to_string(n + 1);
     if (w.size() != 5) throw InputError(where + ": a cross record is 'cross V DX DY DZ'");
-    const double id = number(w[1], where);
+    const double id = record_syntax::number(w[1], where);
     if (id < 0 || id != std::floor(id) || id >= by_model.size()) throw InputError(where + ": no vertex " + w[1]);
-    const Vec3 d(number(w[2], where), number(w[3], where), number(w[4], where));
+    const Vec3 d(record_syntax::number(w[2], where), record_syntax::number(w[3], where), record_syntax::number(w[4], where));
     if (!(std::fabs(d.norm() - 1) < 1e-6)) throw InputError(where + ": the cross direction is not a unit vector");
     by_model[static_cast<std::size_t>(id)] = d;
     seen[static_cast<std::size_t>(id)] = 1;
@@ -100,7 +73,7 @@ SizeField size_field_from_records(const std::vector<std::string>& records, const
                                   const std::string& name) {
   std::vector<std::string> sizes;
   for (const std::string& line : records)
-    sizes.push_back(keyword_of(line) == "size" ? line : std::string());  // keep line numbers
+    sizes.push_back(record_syntax::keyword(line) == "size" ? line : std::string());  // keep line numbers
   const std::vector<double> by_model = parse_sizes(sizes, model, name);
   std::vector<double> h(model.mesh.n_vertices(), 0.0);
   for (auto v : model.mesh.vertices())
@@ -109,12 +82,7 @@ SizeField size_field_from_records(const std::vector<std::string>& records, const
 }
 
 std::vector<std::string> without_field_records(const std::vector<std::string>& records) {
-  std::vector<std::string> kept;
-  for (const std::string& line : records) {
-    const std::string k = keyword_of(line);
-    if (k != "cross" && k != "singularity" && k != "size") kept.push_back(line);
-  }
-  return kept;
+  return record_syntax::without(records, {"cross", "singularity", "size"});
 }
 
 }  // namespace lq

@@ -11,6 +11,7 @@
 
 #include "core/box_tree.hpp"
 #include "core/error.hpp"
+#include "core/records.hpp"
 #include "field/geometry.hpp"
 
 namespace lq {
@@ -217,13 +218,6 @@ void grade(const Model& model, double gradation, std::vector<double>& h) {
   }
 }
 
-double parse_number(const std::string& word, const std::string& where) {
-  char* end = nullptr;
-  const double value = std::strtod(word.c_str(), &end);
-  if (end == word.c_str() || *end != '\0' || !std::isfinite(value)) throw InputError(where + ": '" + word + "' is not a number");
-  return value;
-}
-
 }  // namespace
 
 SizeField::SizeField(const Model& model, std::vector<double> sizes) : size_(std::move(sizes)) {
@@ -291,24 +285,22 @@ std::vector<double> parse_sizes(const std::vector<std::string>& lines, const Mod
   bool records = false;
   for (std::size_t n = 0; n < lines.size(); ++n) {
     const std::string where = name + ": line " + std::to_string(n + 1);
-    std::istringstream in(lines[n].substr(0, lines[n].find('#')));
-    std::vector<std::string> w;
-    for (std::string word; in >> word;) w.push_back(word);
+    const std::vector<std::string> w = record_syntax::words(lines[n].substr(0, lines[n].find('#')));
     if (w.empty()) continue;
     std::size_t vertex = 0;
     double value = 0;
     if (w[0] == "size") {
       if (w.size() != 3) throw InputError(where + ": a size record is 'size V H'");
-      const double id = parse_number(w[1], where);
+      const double id = record_syntax::number(w[1], where);
       if (id < 0 || id != std::floor(id) || id >= sizes.size()) throw InputError(where + ": no vertex " + w[1]);
       vertex = static_cast<std::size_t>(id);
-      value = parse_number(w[2], where);
+      value = record_syntax::number(w[2], where);
       records = true;
     } else if (w.size() == 1 && !std::isalpha(static_cast<unsigned char>(w[0][0]))) {
       if (records) throw InputError(where + ": plain sizes mixed with size records");
       if (next >= sizes.size()) throw InputError(where + ": more sizes than the " + std::to_string(sizes.size()) + " vertices");
       vertex = next++;
-      value = parse_number(w[0], where);
+      value = record_syntax::number(w[0], where);
     } else {
       continue;  // another record of the sidecar
     }

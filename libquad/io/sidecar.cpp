@@ -1,20 +1,12 @@
 #include "io/sidecar.hpp"
 
 #include <charconv>
-#include <sstream>
 
 #include "core/error.hpp"
+#include "core/records.hpp"
 
 namespace lq {
 namespace {
-
-// Splits a record into whitespace-separated words.
-std::vector<std::string> words(const std::string& line) {
-  std::vector<std::string> out;
-  std::istringstream in(line);
-  for (std::string w; in >> w;) out.push_back(w);
-  return out;
-}
 
 int to_int(const std::string& word, const std::string& where) {
   int value = 0;
@@ -35,7 +27,7 @@ bool is_stage_record(const std::string& keyword) {
 Sidecar parse_sidecar(const std::vector<std::string>& lines, const std::string& name) {
   Sidecar sidecar;
   for (std::size_t n = 0; n < lines.size(); ++n) {
-    const std::vector<std::string> w = words(lines[n]);
+    const std::vector<std::string> w = record_syntax::words(lines[n]);
     if (w.empty()) continue;
     const std::string where = name + ": sidecar line " + std::to_string(n + 1);
     const std::string& record = w[0];

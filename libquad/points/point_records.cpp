@@ -1,36 +1,14 @@
 // The "point" sidecar records (docs/FORMATS.md, "Point records").
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
-#include <sstream>
 
 #include "core/error.hpp"
+#include "core/records.hpp"
 #include "points/curve_edges.hpp"
 #include "points/points.hpp"
 
 namespace lq {
 namespace {
-
-std::string format_number(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", x);
-  return buffer;
-}
-
-std::vector<std::string> words_of(const std::string& line) {
-  std::istringstream in(line);
-  std::vector<std::string> words;
-  for (std::string w; in >> w;) words.push_back(w);
-  return words;
-}
-
-double number(const std::string& word, const std::string& where) {
-  char* end = nullptr;
-  const double value = std::strtod(word.c_str(), &end);
-  if (end == word.c_str() || *end != '\0' || !std::isfinite(value))
-    throw InputError(where + ": '" + word + "' is not a number");
-  return value;
-}
 
 // A non-negative integer below `bound`.
 int index(const std::string& word, long long bound, const std::string& what, const std::string& where) {
@@ -61,13 +39,13 @@ std::vector<std::string> point_records(const PointSet& points, const Model& t0) 
       case PointKind::curve: {
         const HalfedgeHandle h = mesh.halfedge_handle(p.edge, 0);
         records.push_back("point curve " + std::to_string(t0.model_vertex(mesh.from_vertex_handle(h))) + " " +
-                          std::to_string(t0.model_vertex(mesh.to_vertex_handle(h))) + " " + format_number(p.t) +
+                          std::to_string(t0.model_vertex(mesh.to_vertex_handle(h))) + " " + record_syntax::format(p.t) +
                           " " + l);
         break;
       }
       case PointKind::surface:
-        records.push_back("point surface " + std::to_string(p.face.idx()) + " " + format_number(p.bary[0]) + " " +
-                          format_number(p.bary[1]) + " " + format_number(p.bary[2]) + " " + l + " " +
+        records.push_back("point surface " + std::to_string(p.face.idx()) + " " + record_syntax::format(p.bary[0]) + " " +
+                          record_syntax::format(p.bary[1]) + " " + record_syntax::format(p.bary[2]) + " " + l + " " +
                           std::to_string(p.parent));
         break;
     }
@@ -80,7 +58,7 @@ PointSet points_from_records(const std::vector<std::string>& records, const Mode
   const points_detail::CurveEdges edges(t0);
   PointSet set;
   for (std::size_t n = 0; n < records.size(); ++n) {
-    const std::vector<std::string> w = words_of(records[n]);
+    const std::vector<std::string> w = record_syntax::words(records[n]);
     if (w.empty() || w[0] != "point") continue;
     const std::string where = name + ": line " + std::to_string(n + 1);
     if (w.size() < 2) throw InputError(where + ": a point record needs a kind (corner, curve, surface)");
@@ -104,7 +82,7 @@ PointSet points_from_records(const std::vector<std::string>& records, const Mode
       const int b = index(w[3], t0.num_model_vertices, "vertex", where);
       p.edge = edges.canonical(a, b);
       if (!p.edge.is_valid()) throw InputError(where + ": no curve edge " + w[2] + " " + w[3]);
-      const double t = number(w[4], where);
+      const double t = record_syntax::number(w[4], where);
       if (!(t > 0 && t < 1)) throw InputError(where + ": the edge parameter " + w[4] + " is not in (0, 1)");
       const HalfedgeHandle h = mesh.halfedge_handle(p.edge, 0);
       p.t = t0.model_vertex(mesh.from_vertex_handle(h)) == a ? t : 1 - t;
@@ -116,7 +94,7 @@ PointSet points_from_records(const std::vector<std::string>& records, const Mode
       if (w.size() != 8) throw InputError(where + ": a surface point is 'point surface F B0 B1 B2 L P'");
       p.kind = PointKind::surface;
       p.face = FaceHandle(index(w[2], mesh.n_faces(), "face", where));
-      p.bary = Vec3(number(w[3], where), number(w[4], where), number(w[5], where));
+      p.bary = Vec3(record_syntax::number(w[3], where), record_syntax::number(w[4], where), record_syntax::number(w[5], where));
       if (!(p.bary[0] >= 0 && p.bary[1] >= 0 && p.bary[2] >= 0) ||
           std::fabs(p.bary[0] + p.bary[1] + p.bary[2] - 1) > 1e-9)
         throw InputError(where + ": the barycentric coordinates are not non-negative with sum 1");
@@ -133,12 +111,7 @@ PointSet points_from_records(const std::vector<std::string>& records, const Mode
 }
 
 std::vector<std::string> without_point_records(const std::vector<std::string>& records) {
-  std::vector<std::string> kept;
-  for (const std::string& line : records) {
-    const std::vector<std::string> w = words_of(line);
-    if (w.empty() || w[0] != "point") kept.push_back(line);
-  }
-  return kept;
+  return record_syntax::without(records, {"point"});
 }
 
 }  // namespace lq
