@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   return lq::cli::run("quadmesh", [&] {
     std::vector<lq::cli::Flag> flags = lq::cli::common_and_size_field_flags();
     flags.push_back({"--method", "M", "frontal (default: field, points, remesh, pair) or direct (pair T0 refined uniformly)"});
-    flags.push_back({"--alpha", "A", "exclusion square of a point: A times h (default 0.7)"});
+    flags.push_back({"--alpha", "A", "exclusion square of a point: A times h (default 0.75)"});
     flags.push_back({"--seed", "S", "seed of the random labels (default 1)"});
     flags.push_back({"--iterations", "N", "smoothing passes (default 1)"});
     lq::cli::CommandLine cmd("quadmesh", "IN -o OUT [options]", flags);
