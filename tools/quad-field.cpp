@@ -1,5 +1,4 @@
 // quad-field IN -o OUT: cross-field and size field of T0, as sidecar records.
-#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -10,10 +9,6 @@
 #include "pipeline/pipeline.hpp"
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 std::string point_line(const lq::Vec3& p) {
   char buffer[96];
@@ -56,28 +51,24 @@ int main(int argc, char** argv) {
     flags.push_back({"--crosses", "FILE.obj", "write the crosses as segments, singularities as points"});
     lq::cli::CommandLine cmd("quad-field", "[IN] [-o OUT] [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;
-    const auto start = std::chrono::steady_clock::now();
+    lq::cli::Stopwatch clock;
 
     lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());
-    const double t_read = seconds_since(start);
-    auto mark = std::chrono::steady_clock::now();
-    lq::ClassifyOptions classify;
-    classify.angle = cmd.number("--angle", classify.angle);
-    if (!model.classified) lq::classify_stage(model, classify);
-    lq::compact(model);  // record numbers are the written file's vertex numbers
-    const double t_classify = seconds_since(mark);
+    const double t_read = clock.lap();
+    lq::cli::classify_input(cmd, model);
+    lq::compact(model);  // the records number the vertices of the file written
+    const double t_classify = clock.lap();
 
     const lq::SizeOptions size = lq::size_options(cmd, model);
-    mark = std::chrono::steady_clock::now();
+    clock.lap();
     const lq::Fields fields = lq::field_stage(model, size);
     const lq::CrossField& field = fields.cross;
     const lq::SizeField& sizes = fields.size;
-    const double t_field = seconds_since(mark);
+    const double t_field = clock.lap();
 
-    mark = std::chrono::steady_clock::now();
     lq::cli::write_output(cmd, model);
     if (cmd.has("--crosses")) lq::write_text_file(cmd.text("--crosses"), crosses_obj(model, field));
-    const double t_write = seconds_since(mark);
+    const double t_write = clock.lap();
 
     int singular_faces = 0;
     for (const lq::Singularity& s : field.singularities()) singular_faces += s.face.is_valid() ? 1 : 0;
@@ -94,9 +85,8 @@ int main(int argc, char** argv) {
            << singular_faces << ", \"singular_vertices\": " << singular_vertices
            << ", \"index4_sum\": " << field.index4_sum() << ", \"size_min\": " << sizes.min()
            << ", \"size_max\": " << sizes.max() << "},\n"
-           << "  \"time_s\": {\"read\": " << t_read << ", \"classify\": " << t_classify << ", \"field\": "
-           << t_field
-           << ", \"write\": " << t_write << ", \"total\": " << seconds_since(start) << "}\n}\n";
+           << "  \"time_s\": {\"read\": " << t_read << ", \"classify\": " << t_classify << ", \"field\": " << t_field
+           << ", \"write\": " << t_write << ", \"total\": " << clock.total() << "}\n}\n";
       lq::write_text_file(cmd.text("--stats"), json.str());
     }
     return 0;

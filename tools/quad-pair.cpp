@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
     lq::cli::CommandLine cmd("quad-pair", "[IN] [-o OUT] [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;
     lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());
+    lq::cli::classify_input(cmd, model);
     const lq::SizeRequest size = lq::size_request(cmd);
     lq::PairOptions options;
     options.seed = static_cast<unsigned>(cmd.integer("--seed", static_cast<int>(options.seed)));

@@ -1,6 +1,5 @@
 // quad-points IN -o OUT: the curve and surface points of the quad mesh with
 // their parents and bipartite labels, as sidecar records (paper, section 3).
-#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -12,10 +11,6 @@
 #include "points/points.hpp"
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 bool has_record(const std::vector<std::string>& records, const std::string& keyword) {
   for (const std::string& line : records)
@@ -51,44 +46,35 @@ int main(int argc, char** argv) {
     flags.push_back({"--cloud", "FILE.ply", "write the points as a PLY point cloud, labels as two colours"});
     lq::cli::CommandLine cmd("quad-points", "[IN] [-o OUT] [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;
-    const auto start = std::chrono::steady_clock::now();
+    lq::cli::Stopwatch clock;
 
     lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());
-    const double t_read = seconds_since(start);
-    auto mark = std::chrono::steady_clock::now();
-    lq::ClassifyOptions classify;
-    classify.angle = cmd.number("--angle", classify.angle);
-    if (!model.classified) lq::classify_stage(model, classify);
-    lq::compact(model);
-    const double t_classify = seconds_since(mark);
+    const double t_read = clock.lap();
+    lq::cli::classify_input(cmd, model);
+    lq::compact(model);  // the records number the vertices of the file written
+    const double t_classify = clock.lap();
 
     // The fields quad-field wrote, else computed here as quadmesh does (a
     // size flag recomputes them).
-    mark = std::chrono::steady_clock::now();
     const std::string name = cmd.input() == "-" ? "stdin" : cmd.input();
-    bool size_requested = false;
-    for (const char* flag : {"--size", "--size-rel", "--quads", "--size-field", "--size-min", "--size-max",
-                             "--gradation", "--points-per-turn", "--no-curvature", "--no-small-features"})
-      size_requested = size_requested || cmd.has(flag);
-    const bool read_fields =
-        has_record(model.stage_records, "cross") && has_record(model.stage_records, "size") && !size_requested;
+    const bool read_fields = has_record(model.stage_records, "cross") && has_record(model.stage_records, "size") &&
+                             !lq::cli::size_field_requested(cmd);
     const lq::Fields fields =
         read_fields ? lq::Fields{lq::cross_field_from_records(model.stage_records, model, name),
                                  lq::size_field_from_records(model.stage_records, model, name)}
                     : lq::field_stage(model, lq::size_options(cmd, model));
-    const double t_field = seconds_since(mark);
+    const double t_field = clock.lap();
 
     lq::PointOptions options;
     options.alpha = cmd.number("--alpha", options.alpha);
     lq::PointReport report;
-    mark = std::chrono::steady_clock::now();
+    clock.lap();
     const lq::PointSet points = lq::points_stage(model, fields, options, &report);
-    const double t_points = seconds_since(mark);
+    const double t_points = clock.lap();
 
-    mark = std::chrono::steady_clock::now();
     lq::cli::write_output(cmd, model);
     if (cmd.has("--cloud")) lq::write_text_file(cmd.text("--cloud"), cloud_ply(points));
-    const double t_write = seconds_since(mark);
+    const double t_write = clock.lap();
 
     const double rate = t_points > 0 ? report.surface_points / t_points : 0;
     if (cmd.has("-v"))
@@ -109,7 +95,7 @@ int main(int argc, char** argv) {
            << report.rejected_walk << ", \"mean_walk_triangles\": " << report.mean_walk_triangles()
            << ", \"surface_points_per_s\": " << rate << "},\n"
            << "  \"time_s\": {\"read\": " << t_read << ", \"classify\": " << t_classify << ", \"field\": " << t_field
-           << ", \"points\": " << t_points << ", \"write\": " << t_write << ", \"total\": " << seconds_since(start)
+           << ", \"points\": " << t_points << ", \"write\": " << t_write << ", \"total\": " << clock.total()
            << "}\n}\n";
       lq::write_text_file(cmd.text("--stats"), json.str());
     }

@@ -1,7 +1,6 @@
 // quad-remesh IN -o OUT: the right-angled triangulation T1 of the points of
 // quad-points (paper, section 4), with their labels and, per vertex, its
 // parent triangle on T0 as "parent V F" records.
-#include <chrono>
 #include <iostream>
 #include <sstream>
 
@@ -18,18 +17,18 @@ int main(int argc, char** argv) {
     flags.push_back({"--snap", "R", "a point this close to a vertex or edge (times the local edge length) lands on it (default 0.001)"});
     lq::cli::CommandLine cmd("quad-remesh", "[IN] [-o OUT] [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;
-    const auto start = std::chrono::steady_clock::now();
+    lq::cli::Stopwatch clock;
 
     lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());
-    if (!model.classified) lq::classify_stage(model, {});
+    lq::cli::classify_input(cmd, model);
     const lq::PointSet points = lq::points_from_records(model.stage_records, model, cmd.input());
     if (points.points.empty()) throw lq::InputError(cmd.input() + ": no point records (run quad-points first)");
 
     lq::RemeshOptions options;
     options.snap = cmd.number("--snap", options.snap);
-    const auto mark = std::chrono::steady_clock::now();
+    clock.lap();
     const lq::RemeshResult result = lq::remesh_to_points(model, points, options);
-    const double t_remesh = std::chrono::duration<double>(std::chrono::steady_clock::now() - mark).count();
+    const double t_remesh = clock.lap();
 
     for (auto v : model.mesh.vertices())
       model.stage_records.push_back("parent " + std::to_string(v.idx()) + " " + std::to_string(result.t0_face[v.idx()]));
@@ -47,7 +46,7 @@ int main(int argc, char** argv) {
            << ", \"points_merged\": " << r.points_merged << ", \"originals\": " << r.originals
            << ", \"originals_removed\": " << r.originals_removed << ", \"passes\": " << r.passes
            << ", \"swaps\": " << r.swaps << "},\n  \"time_s\": {\"remesh\": " << t_remesh << ", \"total\": "
-           << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << "}\n}\n";
+           << clock.total() << "}\n}\n";
       lq::write_text_file(cmd.text("--stats"), json.str());
     }
     return 0;

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
     lq::Model reference;
     if (cmd.has("--ref")) {
       reference = lq::cli::read_input<lq::TriMesh>(cmd, cmd.text("--ref"));
-      if (!reference.classified) lq::classify_stage(reference, lq::ClassifyOptions{});
+      lq::cli::classify_input(cmd, reference);
     } else {
       reference = lq::reference_surface(quads);
     }

@@ -1,16 +1,9 @@
 // quadmesh IN -o OUT: the whole pipeline in one process.
-#include <chrono>
 #include <cstdio>
 #include <iostream>
 
 #include "pipeline/cli.hpp"
 #include "pipeline/pipeline.hpp"
-
-namespace {
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   return lq::cli::run("quadmesh", [&] {
@@ -27,23 +20,23 @@ int main(int argc, char** argv) {
     const std::string method = cmd.text("--method", "frontal");
     if (method != "frontal" && method != "direct") throw lq::cli::UsageError("--method: frontal or direct, not " + method);
     options.method = method == "direct" ? lq::Method::direct : lq::Method::frontal;
-    options.classify.angle = cmd.number("--angle", options.classify.angle);
+    options.classify = lq::cli::classify_options(cmd);
     options.points.alpha = cmd.number("--alpha", options.points.alpha);
     options.pair.seed = static_cast<unsigned>(cmd.integer("--seed", static_cast<int>(options.pair.seed)));
     options.smooth.iterations = cmd.integer("--iterations", options.smooth.iterations);
 
     lq::Stats stats;
-    auto start = std::chrono::steady_clock::now();
+    lq::cli::Stopwatch clock;
     lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());
     options.size = lq::size_options(cmd, model);
-    stats.time.push_back({"read", seconds_since(start)});
+    stats.time.push_back({"read", clock.lap()});
     const bool measure = cmd.has("--stats") || cmd.has("-v");
     const lq::Model input = measure ? model : lq::Model{};
 
     const lq::QuadModel quads = lq::run_pipeline(std::move(model), options, stats);
-    start = std::chrono::steady_clock::now();
+    clock.lap();
     lq::cli::write_output(cmd, quads);
-    stats.time.push_back({"write", seconds_since(start)});
+    stats.time.push_back({"write", clock.lap()});
     stats.peak_rss_mb = lq::peak_rss_mb();
 
     if (measure) {

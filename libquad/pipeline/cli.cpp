@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "io/model_io.hpp"
+#include "pipeline/pipeline.hpp"
 
 namespace lq::cli {
 
@@ -97,6 +98,25 @@ ModelT<Mesh> read_input(const CommandLine& cmd, const std::string& path) {
   return model;
 }
 
+ClassifyOptions classify_options(const CommandLine& cmd) {
+  ClassifyOptions options;
+  options.angle = cmd.number("--angle", options.angle);
+  return options;
+}
+
+void classify_input(const CommandLine& cmd, Model& model) {
+  if (!model.classified) classify_stage(model, classify_options(cmd));
+}
+
+double Stopwatch::lap() {
+  const Clock::time_point now = Clock::now();
+  const double seconds = std::chrono::duration<double>(now - lap_).count();
+  lap_ = now;
+  return seconds;
+}
+
+double Stopwatch::total() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+
 template <class Mesh>
 void write_output(const CommandLine& cmd, const ModelT<Mesh>& model) {
   write_model(cmd.text("-o", "-"), model);
@@ -125,6 +145,14 @@ std::vector<Flag> common_and_size_field_flags() {
   flags.push_back({"--no-curvature", "", "do not adapt the size to the curvature"});
   flags.push_back({"--no-small-features", "", "do not adapt the size to thin walls and short curves"});
   return flags;
+}
+
+bool size_field_requested(const CommandLine& cmd) {
+  const std::size_t common = common_flags().size();
+  const std::vector<Flag> flags = common_and_size_field_flags();
+  for (std::size_t i = common; i < flags.size(); ++i)
+    if (cmd.has(flags[i].name)) return true;
+  return false;
 }
 
 int run(const std::string& tool, const std::function<int()>& body) {

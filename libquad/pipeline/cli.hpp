@@ -3,12 +3,14 @@
 // one-line error on stderr.
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "classify/classify.hpp"
 #include "core/model.hpp"
 
 namespace lq::cli {
@@ -59,6 +61,28 @@ std::vector<Flag> common_and_size_field_flags();
 // prints the repairs on stderr unless -q.
 template <class Mesh>
 ModelT<Mesh> read_input(const CommandLine& cmd, const std::string& path);
+
+// The classification of the common flags (--angle).
+ClassifyOptions classify_options(const CommandLine& cmd);
+
+// Classifies a tool's input with classify_options(cmd) unless its sidecar
+// says it already is.
+void classify_input(const CommandLine& cmd, Model& model);
+
+// Whether a flag of common_and_size_field_flags beyond the common ones was given.
+bool size_field_requested(const CommandLine& cmd);
+
+// Wall-clock seconds of the tools' stage timings.
+class Stopwatch {
+ public:
+  // Seconds since the last lap (or the start), and a new lap begins.
+  double lap();
+  double total() const;
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point start_ = Clock::now(), lap_ = start_;
+};
 
 // Writes the tool's output model to -o (default "-": OBJ on stdout).
 template <class Mesh>
