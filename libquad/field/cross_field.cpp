@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "field/geometry.hpp"
+#include "field/multigrid.hpp"
 
 namespace lq {
 namespace {
@@ -247,6 +248,55 @@ std::vector<Singularity> find_singularities(const Model& model, const CrossField
   return singularities;
 }
 
+// The assembled system A z = rhs over the free vertices, the lumped masses and
+// the components of the eigenvector problem.
+struct System {
+  field_multigrid::Matrix a;  // Hermitian, both triangles stored
+  Eigen::VectorXcd rhs;
+  std::vector<double> mass;        // lumped vertex area per unknown
+  std::vector<int> component;      // per unknown: a representative of its connected component
+  std::vector<char> free_component;  // per unknown: no curve touches its component
+  bool any_free = false;
+};
+
+using DirectSolver = Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<Complex>, Eigen::Lower>;
+
+// The Dirichlet solution by the direct solver and, on components without a
+// curve, the smallest eigenvector of A z = lambda M z by inverse power
+// iterations from a random start, normalised per component in the M norm.
+Eigen::VectorXcd direct_solution(const System& system, const CrossFieldOptions& options) {
+  // CHOLMOD's simplicial LDL^T with its AMD ordering: on these meshes its
+  // ordering is several times faster than Eigen's and its factorization
+  // about 1.6 times; the supernodes are too small for the supernodal one.
+  DirectSolver solver;
+  solver.cholmod().nmethods = 1;
+  solver.cholmod().method[0].ordering = CHOLMOD_AMD;
+  solver.compute(Eigen::SparseMatrix<Complex>(system.a));
+  if (solver.info() != Eigen::Success) throw MeshingError("cross-field: the factorization failed");
+  Eigen::VectorXcd z = solver.solve(system.rhs);
+  if (!system.any_free) return z;
+  const int n = static_cast<int>(z.size());
+  std::mt19937 random(options.seed);
+  std::uniform_real_distribution<double> uniform(-1, 1);
+  Eigen::VectorXcd x = Eigen::VectorXcd::Zero(n);
+  for (int u = 0; u < n; ++u)
+    if (system.free_component[u]) x[u] = Complex(uniform(random), uniform(random));
+  std::vector<double> norm2(n);
+  for (int iteration = 0; iteration < options.power_iterations; ++iteration) {
+    for (int u = 0; u < n; ++u) x[u] *= system.mass[u];
+    x = solver.solve(x);
+    std::fill(norm2.begin(), norm2.end(), 0.0);
+    for (int u = 0; u < n; ++u) norm2[system.component[u]] += system.mass[u] * std::norm(x[u]);
+    for (int u = 0; u < n; ++u) {
+      const double s = norm2[system.component[u]];
+      if (s > 0) x[u] /= std::sqrt(s);
+    }
+  }
+  for (int u = 0; u < n; ++u)
+    if (system.free_component[u]) z[u] = x[u];
+  return z;
+}
+
 }  // namespace
 
 Cross CrossField::cross_at(FaceHandle f, const Vec3& bary) const {
@@ -322,8 +372,8 @@ CrossField compute_cross_field(const Model& model, const CrossFieldOptions& opti
   }
   const int n = static_cast<int>(vertex_of.size());
 
-  std::vector<Eigen::Triplet<Complex>> triplets;
-  triplets.reserve(4 * mesh.n_edges());
+  std::vector<Eigen::Triplet<Complex>> triplets;  // both triangles: the multigrid sweeps whole rows
+  triplets.reserve(2 * mesh.n_edges() + n);
   Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(n);
   std::vector<double> diagonal(n, 0.0);
   std::vector<int> parent(n);
@@ -347,10 +397,8 @@ CrossField compute_cross_field(const Model& model, const CrossFieldOptions& opti
       // w |q_j z_j - q_i z_i|^2: z_j ~ r z_i with r = q_i conj(q_j).
       const Complex r = carried(i) * std::conj(carried(j));
       diagonal[i] += w, diagonal[j] += w;
-      if (i > j)
-        triplets.emplace_back(i, j, -w * std::conj(r));
-      else
-        triplets.emplace_back(j, i, -w * r);
+      triplets.emplace_back(i, j, -w * std::conj(r));
+      triplets.emplace_back(j, i, -w * r);
       parent[find_root(parent, i)] = find_root(parent, j);
       continue;
     }
@@ -367,57 +415,53 @@ CrossField compute_cross_field(const Model& model, const CrossFieldOptions& opti
 
   // Components no curve touches have no Dirichlet value: their smallest
   // eigenvector (A z = lambda M z) is the smoothest field. A tiny shift by the
-  // lumped mass keeps their block positive definite for the factorization.
-  std::vector<double> mass(n, 0.0);
+  // lumped mass keeps their block positive definite.
+  System system;
+  system.mass.assign(n, 0.0);
   for (auto f : mesh.faces())
     if (!f.deleted())
       for (auto v : f.vertices())
-        if (unknown[v.idx()] >= 0) mass[unknown[v.idx()]] += g.face_area[f.idx()] / 3;
+        if (unknown[v.idx()] >= 0) system.mass[unknown[v.idx()]] += g.face_area[f.idx()] / 3;
   std::vector<char> component_constrained(n, 0);
   for (int u = 0; u < n; ++u)
     if (constrained[u]) component_constrained[find_root(parent, u)] = 1;
   const double total_diagonal = std::accumulate(diagonal.begin(), diagonal.end(), 0.0);
-  const double total_mass = std::accumulate(mass.begin(), mass.end(), 0.0);
+  const double total_mass = std::accumulate(system.mass.begin(), system.mass.end(), 0.0);
   const double shift = total_mass > 0 ? 1e-8 * total_diagonal / total_mass : 0.0;
-  bool any_free_component = false;
+  system.component.resize(n);
+  system.free_component.resize(n);
   for (int u = 0; u < n; ++u) {
-    const bool free_component = !component_constrained[find_root(parent, u)];
-    any_free_component |= free_component;
-    triplets.emplace_back(u, u, diagonal[u] + (free_component ? shift * mass[u] : 0.0));
+    system.component[u] = find_root(parent, u);
+    system.free_component[u] = !component_constrained[system.component[u]];
+    system.any_free |= system.free_component[u] != 0;
+    triplets.emplace_back(u, u, diagonal[u] + (system.free_component[u] ? shift * system.mass[u] : 0.0));
   }
+  system.rhs = std::move(rhs);
 
   Eigen::VectorXcd z = Eigen::VectorXcd::Zero(n);
+  CrossFieldSolve report;
+  report.unknowns = n;
   if (n > 0) {
-    Eigen::SparseMatrix<Complex> A(n, n);
-    A.setFromTriplets(triplets.begin(), triplets.end());
-    // CHOLMOD's simplicial LDL^T with its AMD ordering: on these meshes its
-    // ordering is several times faster than Eigen's and its factorization
-    // about 1.6 times; the supernodes are too small for the supernodal one.
-    Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<Complex>, Eigen::Lower> solver;
-    solver.cholmod().nmethods = 1;
-    solver.cholmod().method[0].ordering = CHOLMOD_AMD;
-    solver.compute(A);
-    if (solver.info() != Eigen::Success) throw MeshingError("cross-field: the factorization failed");
-    z = solver.solve(rhs);
-    if (any_free_component) {
-      std::mt19937 random(options.seed);
-      std::uniform_real_distribution<double> uniform(-1, 1);
-      Eigen::VectorXcd x = Eigen::VectorXcd::Zero(n);
-      for (int u = 0; u < n; ++u)
-        if (!component_constrained[find_root(parent, u)]) x[u] = Complex(uniform(random), uniform(random));
-      std::vector<double> norm2(n);
-      for (int iteration = 0; iteration < options.power_iterations; ++iteration) {
-        for (int u = 0; u < n; ++u) x[u] *= mass[u];
-        x = solver.solve(x);
-        std::fill(norm2.begin(), norm2.end(), 0.0);
-        for (int u = 0; u < n; ++u) norm2[find_root(parent, u)] += mass[u] * std::norm(x[u]);
-        for (int u = 0; u < n; ++u) {
-          const double s = norm2[find_root(parent, u)];
-          if (s > 0) x[u] /= std::sqrt(s);
-        }
+    system.a.resize(n, n);
+    system.a.setFromTriplets(triplets.begin(), triplets.end());
+    std::vector<Eigen::Triplet<Complex>>().swap(triplets);
+    // The eigenvector of a curve-free component takes 20 solves: one
+    // factorization serves them better than as many iterative solves.
+    bool solved = false;
+    if (options.solver == CrossFieldSolver::multigrid && !system.any_free) {
+      const field_multigrid::Hierarchy hierarchy(system.a);
+      if (hierarchy.valid()) {
+        const field_multigrid::SolveResult result =
+            field_multigrid::conjugate_gradients(hierarchy, system.rhs, z, options.tolerance, options.max_iterations);
+        solved = result.converged;
+        report.iterations = result.iterations;
       }
-      for (int u = 0; u < n; ++u)
-        if (!component_constrained[find_root(parent, u)]) z[u] = x[u];
+      report.solver = CrossFieldSolver::multigrid;
+      report.fell_back = !solved;
+    }
+    if (!solved) {
+      report.solver = CrossFieldSolver::direct;
+      z = direct_solution(system, options);
     }
     if (!z.allFinite()) throw MeshingError("cross-field: the solve gave non-finite values");
   }
@@ -435,7 +479,9 @@ CrossField compute_cross_field(const Model& model, const CrossFieldOptions& opti
     const Complex r = l > 0 ? fourth_root(z[u] / l) : Complex(1, 0);
     directions[v.idx()] = r.real() * frame[u].e + r.imag() * frame[u].b;
   }
-  return CrossField::from_directions(model, g, std::move(directions));
+  CrossField field = CrossField::from_directions(model, g, std::move(directions));
+  field.solve_ = report;
+  return field;
 }
 
 }  // namespace lq

@@ -5,9 +5,10 @@
 // fields" (SIGGRAPH 2013), for n = 4: per free vertex the unknown z = e^{4i theta}
 // in a vertex frame, the cotangent-weighted energy sum_e w_e |z_j - r_ij z_i|^2
 // with the Levi-Civita transport r_ij measured in the plane of each edge, the
-// curve tangents as Dirichlet values, one sparse Cholesky (LDL^T) solve.
-// Components that no curve touches get the smallest eigenvector instead
-// (inverse power iteration with the same factorization).
+// curve tangents as Dirichlet values, one sparse Hermitian solve (multigrid-
+// preconditioned conjugate gradients, else a sparse LDL^T). Components that no
+// curve touches get the smallest eigenvector instead (inverse power iteration
+// with the same solver).
 #pragma once
 
 #include <complex>
@@ -21,11 +22,33 @@ namespace field_geometry {
 struct Geometry;
 }
 
+enum class CrossFieldSolver {
+  // Conjugate gradients preconditioned by a smoothed-aggregation multigrid
+  // V-cycle; the direct solve whenever they do not converge, and for a model
+  // with a component that no curve touches (its eigenvector takes 20 solves).
+  multigrid,
+  // CHOLMOD's simplicial LDL^T of the whole system.
+  direct,
+};
+
 struct CrossFieldOptions {
   // Inverse power iterations for components without any curve (sphere, torus).
   int power_iterations = 20;
   // Seed of the random start vector of those iterations.
   unsigned seed = 1;
+  CrossFieldSolver solver = CrossFieldSolver::multigrid;
+  // The iterative solves stop at this relative residual |b - A z| / |b|.
+  double tolerance = 1e-6;
+  // Conjugate-gradient iterations per solve; past them, the direct solve.
+  int max_iterations = 100;
+};
+
+// How compute_cross_field solved its system.
+struct CrossFieldSolve {
+  CrossFieldSolver solver = CrossFieldSolver::direct;  // the one whose solution is kept
+  bool fell_back = false;  // the multigrid was tried and did not converge within max_iterations
+  int iterations = 0;      // conjugate-gradient iterations of the multigrid, when tried
+  int unknowns = 0;
 };
 
 // A cross: two orthogonal unit tangent vectors; the cross is +-first, +-second.
@@ -63,6 +86,8 @@ class CrossField {
   const std::vector<Singularity>& singularities() const { return singularities_; }
   // Sum of all indices times 4.
   int index4_sum() const;
+  // How the field was solved (default values for a field read from directions).
+  const CrossFieldSolve& solve() const { return solve_; }
 
   // The per-face data cross_at reads: the face frame and, per corner, the
   // cross as the unit complex number e^{4i psi} (psi its angle in that frame).
@@ -84,6 +109,7 @@ class CrossField {
   std::vector<Vec3> direction_;     // per mesh vertex (copy)
   std::vector<FaceCrosses> faces_;  // per mesh face
   std::vector<Singularity> singularities_;
+  CrossFieldSolve solve_;
 };
 
 // Throws InputError when the model has no face. The model should be

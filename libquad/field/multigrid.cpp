@@ -1,0 +1,290 @@
+#include "field/multigrid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lq::field_multigrid {
+namespace {
+
+constexpr int kNone = -1;
+
+// |c| without hypot's care for overflow, which the entries here do not need.
+double magnitude(const Complex& c) { return std::sqrt(std::norm(c)); }
+
+// A compressed row-major matrix from its arrays.
+Matrix from_rows(int rows, int cols, const std::vector<int>& outer, const std::vector<int>& inner,
+                 const std::vector<Complex>& value) {
+  Matrix m(rows, cols);
+  m.resizeNonZeros(static_cast<Eigen::Index>(value.size()));
+  std::copy(outer.begin(), outer.end(), m.outerIndexPtr());
+  std::copy(inner.begin(), inner.end(), m.innerIndexPtr());
+  std::copy(value.begin(), value.end(), m.valuePtr());
+  return m;
+}
+
+// Row-by-row sparse product a * b with a dense marker of each row's columns
+// (Gustavson); the columns of a row come in the order they are met.
+Matrix multiply(const Matrix& a, const Matrix& b) {
+  const int rows = static_cast<int>(a.rows()), cols = static_cast<int>(b.cols());
+  std::vector<int> position(cols, kNone), outer(rows + 1, 0), inner;
+  std::vector<Complex> value;
+  inner.reserve(2 * (a.nonZeros() + b.nonZeros()));
+  value.reserve(inner.capacity());
+  for (int i = 0; i < rows; ++i) {
+    const int start = static_cast<int>(inner.size());
+    for (Matrix::InnerIterator ik(a, i); ik; ++ik)
+      for (Matrix::InnerIterator kj(b, ik.col()); kj; ++kj) {
+        const int j = static_cast<int>(kj.col());
+        const Complex product = ik.value() * kj.value();
+        if (position[j] >= start) {  // kNone and entries of earlier rows are below start
+          value[position[j]] += product;
+          continue;
+        }
+        position[j] = static_cast<int>(inner.size());
+        inner.push_back(j);
+        value.push_back(product);
+      }
+    outer[i + 1] = static_cast<int>(inner.size());
+  }
+  return from_rows(rows, cols, outer, inner, value);
+}
+
+// The conjugate transpose, by counting the entries per column (sorted rows).
+Matrix adjoint(const Matrix& a) {
+  const int rows = static_cast<int>(a.rows()), cols = static_cast<int>(a.cols());
+  std::vector<int> outer(cols + 1, 0), inner(a.nonZeros());
+  std::vector<Complex> value(a.nonZeros());
+  for (int i = 0; i < rows; ++i)
+    for (Matrix::InnerIterator it(a, i); it; ++it) ++outer[it.col() + 1];
+  for (int j = 0; j < cols; ++j) outer[j + 1] += outer[j];
+  std::vector<int> next(outer.begin(), outer.end() - 1);
+  for (int i = 0; i < rows; ++i)
+    for (Matrix::InnerIterator it(a, i); it; ++it) {
+      const int k = next[it.col()]++;
+      inner[k] = i;
+      value[k] = std::conj(it.value());
+    }
+  return from_rows(cols, rows, outer, inner, value);
+}
+
+// Aggregates of a level and, per unknown, the unit phase of the local section
+// that the tentative prolongator interpolates (the transport from the
+// aggregate's root along the connections that built the aggregate).
+struct Aggregation {
+  std::vector<int> aggregate;  // per unknown
+  std::vector<Complex> phase;  // per unknown, unit
+  int count = 0;
+};
+
+// Transport of neighbour k's value to unknown i through the entry a_ik = -w r:
+// the near-null vector has z_i = r z_k, i.e. -a_ik / |a_ik| times z_k.
+Complex transported(const Complex& a_ik, const Complex& phase_k) { return -a_ik / magnitude(a_ik) * phase_k; }
+
+// Vanek's greedy aggregation over the strong connections: (1) an unknown whose
+// strong neighbours are all free roots an aggregate of itself and them; (2)
+// the rest join the aggregate of their strongest neighbour aggregated in (1);
+// (3) whatever is left forms aggregates with its free strong neighbours.
+Aggregation aggregate(const Matrix& a, double strength) {
+  const int n = static_cast<int>(a.rows());
+  std::vector<double> diagonal(n, 0.0);
+  for (int i = 0; i < n; ++i)
+    for (Matrix::InnerIterator it(a, i); it; ++it)
+      if (it.col() == i) diagonal[i] = magnitude(it.value());
+  auto strong = [&](int i, const Matrix::InnerIterator& it) {
+    const int j = static_cast<int>(it.col());
+    return j != i && std::norm(it.value()) >= strength * strength * diagonal[i] * diagonal[j];
+  };
+  Aggregation result;
+  result.aggregate.assign(n, kNone);
+  result.phase.assign(n, Complex(1, 0));
+  auto root_at = [&](int i) {
+    result.aggregate[i] = result.count;
+    result.phase[i] = 1;
+    for (Matrix::InnerIterator it(a, i); it; ++it) {
+      const int j = static_cast<int>(it.col());
+      if (!strong(i, it) || result.aggregate[j] != kNone) continue;
+      result.aggregate[j] = result.count;
+      result.phase[j] = transported(std::conj(it.value()), 1.0);  // a_ji = conj(a_ij)
+    }
+    ++result.count;
+  };
+  for (int i = 0; i < n; ++i) {
+    if (result.aggregate[i] != kNone) continue;
+    bool all_free = true;
+    for (Matrix::InnerIterator it(a, i); it && all_free; ++it)
+      if (strong(i, it) && result.aggregate[it.col()] != kNone) all_free = false;
+    if (all_free) root_at(i);
+  }
+  const std::vector<int> first_pass = result.aggregate;
+  for (int i = 0; i < n; ++i) {
+    if (first_pass[i] != kNone) continue;
+    int best = kNone;
+    Complex best_value = 0;
+    for (Matrix::InnerIterator it(a, i); it; ++it)
+      if (strong(i, it) && first_pass[it.col()] != kNone && std::norm(it.value()) > std::norm(best_value))
+        best = static_cast<int>(it.col()), best_value = it.value();
+    if (best == kNone) continue;
+    result.aggregate[i] = first_pass[best];
+    result.phase[i] = transported(best_value, result.phase[best]);
+  }
+  for (int i = 0; i < n; ++i)
+    if (result.aggregate[i] == kNone) root_at(i);
+  return result;
+}
+
+// Largest eigenvalue of D^{-1} A bounded by Gershgorin's discs.
+double gershgorin_bound(const Matrix& a, const Eigen::VectorXd& inverse_diagonal) {
+  double bound = 0;
+  for (int i = 0; i < a.rows(); ++i) {
+    double row = 0;
+    for (Matrix::InnerIterator it(a, i); it; ++it) row += magnitude(it.value());
+    bound = std::max(bound, row * inverse_diagonal[i]);
+  }
+  return bound;
+}
+
+// The smoothed prolongator (I - omega D^{-1} A) P_tentative, omega = 4 / (3 rho)
+// (rho bounding the spectrum of D^{-1} A): the tentative one interpolates the
+// local section on each aggregate, the smoothing makes its coarse functions
+// overlap so that the coarse level corrects smooth errors with little energy.
+Matrix smoothed_prolongator(const Matrix& a, const Eigen::VectorXd& inverse_diagonal, const Aggregation& aggregation) {
+  const int n = static_cast<int>(a.rows());
+  std::vector<int> size(aggregation.count, 0);
+  for (int i = 0; i < n; ++i) ++size[aggregation.aggregate[i]];
+  std::vector<Complex> tentative(n);  // the one entry of row i, in column aggregate[i]
+  for (int i = 0; i < n; ++i)
+    tentative[i] = aggregation.phase[i] / std::sqrt(static_cast<double>(size[aggregation.aggregate[i]]));
+  const double omega = 4.0 / (3.0 * std::max(gershgorin_bound(a, inverse_diagonal), 1e-300));
+  std::vector<int> position(aggregation.count, kNone), outer(n + 1, 0), inner;
+  std::vector<Complex> value;
+  inner.reserve(a.nonZeros());
+  value.reserve(a.nonZeros());
+  for (int i = 0; i < n; ++i) {
+    const int start = static_cast<int>(inner.size());
+    position[aggregation.aggregate[i]] = start;
+    inner.push_back(aggregation.aggregate[i]);
+    value.push_back(tentative[i]);
+    const double scale = omega * inverse_diagonal[i];
+    for (Matrix::InnerIterator it(a, i); it; ++it) {
+      const int k = static_cast<int>(it.col()), c = aggregation.aggregate[k];
+      const Complex term = -scale * it.value() * tentative[k];
+      if (position[c] >= start) {
+        value[position[c]] += term;
+        continue;
+      }
+      position[c] = static_cast<int>(inner.size());
+      inner.push_back(c);
+      value.push_back(term);
+    }
+    outer[i + 1] = static_cast<int>(inner.size());
+  }
+  return from_rows(n, aggregation.count, outer, inner, value);
+}
+
+Eigen::VectorXd inverse_diagonal_of(const Matrix& a) {
+  Eigen::VectorXd inverse = Eigen::VectorXd::Zero(a.rows());
+  for (int i = 0; i < a.rows(); ++i)
+    for (Matrix::InnerIterator it(a, i); it; ++it)
+      if (it.col() == i && it.value().real() > 0) inverse[i] = 1 / it.value().real();
+  return inverse;
+}
+
+// One Gauss-Seidel sweep on a x = b, rows in increasing or decreasing order.
+void gauss_seidel(const Matrix& a, const Eigen::VectorXd& inverse_diagonal, const Vector& b, Vector& x,
+                  bool backward) {
+  const int n = static_cast<int>(a.rows());
+  const int* outer = a.outerIndexPtr();
+  const int* inner = a.innerIndexPtr();
+  const Complex* value = a.valuePtr();
+  for (int step = 0; step < n; ++step) {
+    const int i = backward ? n - 1 - step : step;
+    Complex sum = b[i];
+    for (int k = outer[i]; k < outer[i + 1]; ++k)
+      if (inner[k] != i) sum -= value[k] * x[inner[k]];
+    x[i] = sum * inverse_diagonal[i];
+  }
+}
+
+}  // namespace
+
+Hierarchy::Hierarchy(Matrix a, const HierarchyOptions& options) {
+  a.makeCompressed();
+  levels_.reserve(options.max_levels + 1);
+  levels_.emplace_back();
+  levels_.back().a = std::move(a);
+  for (int depth = 0; depth < options.max_levels; ++depth) {
+    Level& fine = levels_.back();
+    fine.inverse_diagonal = inverse_diagonal_of(fine.a);
+    if (fine.inverse_diagonal.size() > 0 && fine.inverse_diagonal.minCoeff() <= 0) return;  // not positive definite
+    const int n = static_cast<int>(fine.a.rows());
+    if (n <= options.coarsest_size) break;
+    const Aggregation aggregation = aggregate(fine.a, options.strength);
+    if (aggregation.count > options.min_coarsening * n) break;
+    fine.prolongator = smoothed_prolongator(fine.a, fine.inverse_diagonal, aggregation);
+    fine.restrictor = adjoint(fine.prolongator);
+    Matrix coarse = multiply(fine.restrictor, multiply(fine.a, fine.prolongator));
+    levels_.emplace_back();
+    levels_.back().a = std::move(coarse);
+  }
+  const Matrix& last = levels_.back().a;
+  if (last.rows() > options.stalled_size) return;  // the coarsening stalled on a large level
+  coarsest_.compute(Eigen::SparseMatrix<Complex>(last));
+  valid_ = coarsest_.info() == Eigen::Success;
+}
+
+void Hierarchy::cycle(std::size_t level, const Vector& b, Vector& x) const {
+  if (level + 1 == levels_.size()) {
+    x = coarsest_.solve(b);  // small: its allocation does not matter
+    return;
+  }
+  const Level& l = levels_[level];
+  const Level& coarse = levels_[level + 1];
+  x.setZero(b.size());
+  gauss_seidel(l.a, l.inverse_diagonal, b, x, false);
+  l.residual.noalias() = l.a * x;
+  l.residual = b - l.residual;
+  coarse.b.noalias() = l.restrictor * l.residual;
+  cycle(level + 1, coarse.b, coarse.x);
+  x.noalias() += l.prolongator * coarse.x;
+  gauss_seidel(l.a, l.inverse_diagonal, b, x, true);
+}
+
+void Hierarchy::precondition(const Vector& r, Vector& z) const { cycle(0, r, z); }
+
+SolveResult conjugate_gradients(const Hierarchy& hierarchy, const Vector& b, Vector& x, double tolerance,
+                                int max_iterations) {
+  const Matrix& a = hierarchy.matrix();
+  SolveResult result;
+  const double b_norm = b.norm();
+  if (!(b_norm > 0)) {
+    x.setZero(b.size());
+    result.converged = true;
+    return result;
+  }
+  Vector r = b - a * x;
+  result.relative_residual = r.norm() / b_norm;
+  if (result.relative_residual <= tolerance) return result.converged = true, result;
+  Vector z, q;
+  hierarchy.precondition(r, z);
+  Vector p = z;
+  double rz = r.dot(z).real();  // Eigen's dot conjugates its first argument
+  for (int iteration = 1; iteration <= max_iterations; ++iteration) {
+    q = a * p;
+    const double curvature = p.dot(q).real();
+    if (!(curvature > 0) || !std::isfinite(rz)) return result;  // not positive definite after all
+    const double alpha = rz / curvature;
+    x += alpha * p;
+    r -= alpha * q;
+    result.iterations = iteration;
+    result.relative_residual = r.norm() / b_norm;
+    if (!std::isfinite(result.relative_residual)) return result;
+    if (result.relative_residual <= tolerance) return result.converged = true, result;
+    hierarchy.precondition(r, z);
+    const double rz_next = r.dot(z).real();
+    p = z + (rz_next / rz) * p;
+    rz = rz_next;
+  }
+  return result;
+}
+
+}  // namespace lq::field_multigrid
