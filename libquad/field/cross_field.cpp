@@ -448,7 +448,7 @@ CrossField compute_cross_field(const Model& model, const CrossFieldOptions& opti
     // The eigenvector of a curve-free component takes 20 solves: one
     // factorization serves them better than as many iterative solves.
     bool solved = false;
-    if (options.solver == CrossFieldSolver::multigrid && !system.any_free) {
+    if (options.solver == CrossFieldSolver::multigrid && !system.any_free && n >= options.multigrid_min_unknowns) {
       const field_multigrid::Hierarchy hierarchy(system.a);
       if (hierarchy.valid()) {
         const field_multigrid::SolveResult result =

@@ -24,8 +24,9 @@ struct Geometry;
 
 enum class CrossFieldSolver {
   // Conjugate gradients preconditioned by a smoothed-aggregation multigrid
-  // V-cycle; the direct solve whenever they do not converge, and for a model
-  // with a component that no curve touches (its eigenvector takes 20 solves).
+  // V-cycle; the direct solve whenever they do not converge, for small
+  // systems, and for a model with a component that no curve touches (its
+  // eigenvector takes 20 solves).
   multigrid,
   // CHOLMOD's simplicial LDL^T of the whole system.
   direct,
@@ -41,6 +42,10 @@ struct CrossFieldOptions {
   double tolerance = 1e-6;
   // Conjugate-gradient iterations per solve; past them, the direct solve.
   int max_iterations = 100;
+  // Systems with fewer unknowns take the direct solve: below about this size
+  // the factorization of these meshes costs no more than the multigrid
+  // (docs/algorithms/field.md, Speed). 0: the multigrid whatever the size.
+  int multigrid_min_unknowns = 15000;
 };
 
 // How compute_cross_field solved its system.

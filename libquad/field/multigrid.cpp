@@ -11,60 +11,62 @@ constexpr int kNone = -1;
 // |c| without hypot's care for overflow, which the entries here do not need.
 double magnitude(const Complex& c) { return std::sqrt(std::norm(c)); }
 
-// A compressed row-major matrix from its arrays.
-Matrix from_rows(int rows, int cols, const std::vector<int>& outer, const std::vector<int>& inner,
-                 const std::vector<Complex>& value) {
-  Matrix m(rows, cols);
-  m.resizeNonZeros(static_cast<Eigen::Index>(value.size()));
-  std::copy(outer.begin(), outer.end(), m.outerIndexPtr());
-  std::copy(inner.begin(), inner.end(), m.innerIndexPtr());
-  std::copy(value.begin(), value.end(), m.valuePtr());
-  return m;
-}
-
-// Row-by-row sparse product a * b with a dense marker of each row's columns
-// (Gustavson); the columns of a row come in the order they are met.
+// Row-by-row sparse product a * b with a marker of each row's columns
+// (Gustavson), in two passes: the pattern's size, then the entries straight
+// into the result's storage. A row's columns come in the order they are met.
 Matrix multiply(const Matrix& a, const Matrix& b) {
   const int rows = static_cast<int>(a.rows()), cols = static_cast<int>(b.cols());
-  std::vector<int> position(cols, kNone), outer(rows + 1, 0), inner;
-  std::vector<Complex> value;
-  inner.reserve(2 * (a.nonZeros() + b.nonZeros()));
-  value.reserve(inner.capacity());
+  std::vector<int> marker(cols, kNone);
+  Eigen::Index count = 0;
+  for (int i = 0; i < rows; ++i)
+    for (Matrix::InnerIterator ik(a, i); ik; ++ik)
+      for (Matrix::InnerIterator kj(b, ik.col()); kj; ++kj)
+        if (marker[kj.col()] != i) marker[kj.col()] = i, ++count;
+  Matrix c(rows, cols);
+  c.resizeNonZeros(count);
+  int* outer = c.outerIndexPtr();
+  int* inner = c.innerIndexPtr();
+  Complex* value = c.valuePtr();
+  std::fill(marker.begin(), marker.end(), kNone);  // now the position of a column in the current row
+  int next = 0;
+  outer[0] = 0;
   for (int i = 0; i < rows; ++i) {
-    const int start = static_cast<int>(inner.size());
+    const int start = next;
     for (Matrix::InnerIterator ik(a, i); ik; ++ik)
       for (Matrix::InnerIterator kj(b, ik.col()); kj; ++kj) {
         const int j = static_cast<int>(kj.col());
         const Complex product = ik.value() * kj.value();
-        if (position[j] >= start) {  // kNone and entries of earlier rows are below start
-          value[position[j]] += product;
+        if (marker[j] >= start) {  // kNone and positions of earlier rows are below start
+          value[marker[j]] += product;
           continue;
         }
-        position[j] = static_cast<int>(inner.size());
-        inner.push_back(j);
-        value.push_back(product);
+        marker[j] = next;
+        inner[next] = j;
+        value[next++] = product;
       }
-    outer[i + 1] = static_cast<int>(inner.size());
+    outer[i + 1] = next;
   }
-  return from_rows(rows, cols, outer, inner, value);
+  return c;
 }
 
 // The conjugate transpose, by counting the entries per column (sorted rows).
 Matrix adjoint(const Matrix& a) {
   const int rows = static_cast<int>(a.rows()), cols = static_cast<int>(a.cols());
-  std::vector<int> outer(cols + 1, 0), inner(a.nonZeros());
-  std::vector<Complex> value(a.nonZeros());
+  Matrix t(cols, rows);
+  t.resizeNonZeros(a.nonZeros());
+  int* outer = t.outerIndexPtr();
+  std::fill(outer, outer + cols + 1, 0);
   for (int i = 0; i < rows; ++i)
     for (Matrix::InnerIterator it(a, i); it; ++it) ++outer[it.col() + 1];
   for (int j = 0; j < cols; ++j) outer[j + 1] += outer[j];
-  std::vector<int> next(outer.begin(), outer.end() - 1);
+  std::vector<int> next(outer, outer + cols);
   for (int i = 0; i < rows; ++i)
     for (Matrix::InnerIterator it(a, i); it; ++it) {
       const int k = next[it.col()]++;
-      inner[k] = i;
-      value[k] = std::conj(it.value());
+      t.innerIndexPtr()[k] = i;
+      t.valuePtr()[k] = std::conj(it.value());
     }
-  return from_rows(cols, rows, outer, inner, value);
+  return t;
 }
 
 // Aggregates of a level and, per unknown, the unit phase of the local section
@@ -155,30 +157,42 @@ Matrix smoothed_prolongator(const Matrix& a, const Eigen::VectorXd& inverse_diag
   for (int i = 0; i < n; ++i)
     tentative[i] = aggregation.phase[i] / std::sqrt(static_cast<double>(size[aggregation.aggregate[i]]));
   const double omega = 4.0 / (3.0 * std::max(gershgorin_bound(a, inverse_diagonal), 1e-300));
-  std::vector<int> position(aggregation.count, kNone), outer(n + 1, 0), inner;
-  std::vector<Complex> value;
-  inner.reserve(a.nonZeros());
-  value.reserve(a.nonZeros());
+  // Row i: the tentative entry, then -omega a_ik / a_ii times row k of the tentative one.
+  std::vector<int> marker(aggregation.count, kNone);
+  Eigen::Index count = 0;
   for (int i = 0; i < n; ++i) {
-    const int start = static_cast<int>(inner.size());
-    position[aggregation.aggregate[i]] = start;
-    inner.push_back(aggregation.aggregate[i]);
-    value.push_back(tentative[i]);
+    marker[aggregation.aggregate[i]] = i, ++count;
+    for (Matrix::InnerIterator it(a, i); it; ++it)
+      if (marker[aggregation.aggregate[it.col()]] != i) marker[aggregation.aggregate[it.col()]] = i, ++count;
+  }
+  Matrix p(n, aggregation.count);
+  p.resizeNonZeros(count);
+  int* outer = p.outerIndexPtr();
+  int* inner = p.innerIndexPtr();
+  Complex* value = p.valuePtr();
+  std::fill(marker.begin(), marker.end(), kNone);  // now the position of a column in the current row
+  int next = 0;
+  outer[0] = 0;
+  for (int i = 0; i < n; ++i) {
+    const int start = next;
+    marker[aggregation.aggregate[i]] = next;
+    inner[next] = aggregation.aggregate[i];
+    value[next++] = tentative[i];
     const double scale = omega * inverse_diagonal[i];
     for (Matrix::InnerIterator it(a, i); it; ++it) {
       const int k = static_cast<int>(it.col()), c = aggregation.aggregate[k];
       const Complex term = -scale * it.value() * tentative[k];
-      if (position[c] >= start) {
-        value[position[c]] += term;
+      if (marker[c] >= start) {
+        value[marker[c]] += term;
         continue;
       }
-      position[c] = static_cast<int>(inner.size());
-      inner.push_back(c);
-      value.push_back(term);
+      marker[c] = next;
+      inner[next] = c;
+      value[next++] = term;
     }
-    outer[i + 1] = static_cast<int>(inner.size());
+    outer[i + 1] = next;
   }
-  return from_rows(n, aggregation.count, outer, inner, value);
+  return p;
 }
 
 Eigen::VectorXd inverse_diagonal_of(const Matrix& a) {

@@ -25,9 +25,10 @@ struct HierarchyOptions {
   // A level this small is the coarsest, solved by a sparse LDL^T.
   int coarsest_size = 400;
   // Coarsening stops when it would keep more than this fraction of a level's
-  // unknowns; the hierarchy is then invalid when that level has more than
-  // stalled_size unknowns.
-  double min_coarsening = 0.8;
+  // unknowns (aggregates of fewer than two on average); the hierarchy is then
+  // invalid when that level has more than stalled_size unknowns. Bounds the
+  // cost of a hierarchy that the solve cannot use.
+  double min_coarsening = 0.5;
   int stalled_size = 4000;
   int max_levels = 12;
 };

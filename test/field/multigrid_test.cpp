@@ -16,11 +16,12 @@ namespace mg = lq::field_multigrid;
 namespace {
 
 // A connection Laplacian on an n x n grid graph: each edge couples its ends
-// by weight w and a random unit transport, and the first row of vertices is
-// tied to a Dirichlet value (a larger diagonal), as the cross-field's system.
+// by weight w and a random unit transport of a small angle (a curved
+// surface's), and the first row of vertices is tied to a Dirichlet value (a
+// larger diagonal), as the cross-field's system.
 mg::Matrix grid_connection_laplacian(int n, unsigned seed) {
   std::mt19937 random(seed);
-  std::uniform_real_distribution<double> angle(0, 2 * M_PI), weight(0.5, 2.0);
+  std::uniform_real_distribution<double> angle(-0.3, 0.3), weight(0.5, 2.0);
   std::vector<Eigen::Triplet<mg::Complex>> entries;
   std::vector<double> diagonal(n * n, 0.0);
   auto couple = [&](int i, int j) {
@@ -115,7 +116,9 @@ TEST_CASE("cross-field: the multigrid solve agrees with the direct one", "[field
     CrossFieldOptions direct_options;
     direct_options.solver = CrossFieldSolver::direct;
     const CrossField direct = compute_cross_field(*model, direct_options);
-    const CrossField iterative = compute_cross_field(*model);
+    CrossFieldOptions multigrid_options;
+    multigrid_options.multigrid_min_unknowns = 0;
+    const CrossField iterative = compute_cross_field(*model, multigrid_options);
     CHECK(iterative.solve().solver == CrossFieldSolver::multigrid);
     CHECK_FALSE(iterative.solve().fell_back);
     CHECK(iterative.solve().iterations > 1);
@@ -134,6 +137,7 @@ TEST_CASE("cross-field: the multigrid solve agrees with the direct one", "[field
 TEST_CASE("cross-field: the direct solve takes over when CG does not converge", "[field][multigrid]") {
   const Model model = build(shapes::disk(40));
   CrossFieldOptions starved;
+  starved.multigrid_min_unknowns = 0;
   starved.max_iterations = 1;
   starved.tolerance = 1e-14;
   const CrossField fallback = compute_cross_field(model, starved);
@@ -151,4 +155,10 @@ TEST_CASE("cross-field: the direct solve takes over when CG does not converge", 
   CHECK(sphere.solve().solver == CrossFieldSolver::direct);
   CHECK_FALSE(sphere.solve().fell_back);
   CHECK(sphere.solve().iterations == 0);
+
+  // A small system takes it by default.
+  const CrossField small = compute_cross_field(model);
+  CHECK(small.solve().solver == CrossFieldSolver::direct);
+  CHECK_FALSE(small.solve().fell_back);
+  CHECK(largest_angle(model, direct, small) == 0);
 }
