@@ -259,6 +259,48 @@ struct System {
   bool any_free = false;
 };
 
+// The rows of A in full storage (the multigrid sweeps whole rows): per
+// unknown its diagonal, then a_uk for each coupling edge about its vertex, in
+// circulator order; parallel edges between the same two vertices add up.
+field_multigrid::Matrix assemble_rows(const TriMesh& mesh, const std::vector<int>& unknown,
+                                      const std::vector<VertexHandle>& vertex_of, const std::vector<double>& diagonal,
+                                      const std::vector<Complex>& coupling, const std::vector<char>& couples) {
+  const int n = static_cast<int>(vertex_of.size());
+  Eigen::Index count = n;
+  for (int u = 0; u < n; ++u)
+    for (auto h : mesh.voh_range(vertex_of[u])) count += couples[mesh.edge_handle(h).idx()];
+  field_multigrid::Matrix a(n, n);
+  a.resizeNonZeros(count);
+  int* outer = a.outerIndexPtr();
+  int* inner = a.innerIndexPtr();
+  Complex* value = a.valuePtr();
+  std::vector<int> position(n, -1);  // of a column in the current row
+  int next = 0;
+  outer[0] = 0;
+  for (int u = 0; u < n; ++u) {
+    const int start = next;
+    position[u] = next;
+    inner[next] = u;
+    value[next++] = diagonal[u];
+    for (auto h : mesh.voh_range(vertex_of[u])) {
+      const EdgeHandle e = mesh.edge_handle(h);
+      if (!couples[e.idx()]) continue;
+      const int k = unknown[mesh.to_vertex_handle(h).idx()];
+      const Complex a_uk = h == mesh.halfedge_handle(e, 0) ? coupling[e.idx()] : std::conj(coupling[e.idx()]);
+      if (position[k] >= start) {
+        value[position[k]] += a_uk;
+        continue;
+      }
+      position[k] = next;
+      inner[next] = k;
+      value[next++] = a_uk;
+    }
+    outer[u + 1] = next;
+  }
+  a.resizeNonZeros(next);  // fewer when parallel edges merged
+  return a;
+}
+
 using DirectSolver = Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<Complex>, Eigen::Lower>;
 
 // The Dirichlet solution by the direct solver and, on components without a
@@ -372,8 +414,9 @@ CrossField compute_cross_field(const Model& model, const CrossFieldOptions& opti
   }
   const int n = static_cast<int>(vertex_of.size());
 
-  std::vector<Eigen::Triplet<Complex>> triplets;  // both triangles: the multigrid sweeps whole rows
-  triplets.reserve(2 * mesh.n_edges() + n);
+  // Per edge between two unknowns, a_ij with i, j the ends of its first halfedge.
+  std::vector<Complex> coupling(mesh.n_edges(), 0.0);
+  std::vector<char> couples(mesh.n_edges(), 0);
   Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(n);
   std::vector<double> diagonal(n, 0.0);
   std::vector<int> parent(n);
@@ -397,8 +440,8 @@ CrossField compute_cross_field(const Model& model, const CrossFieldOptions& opti
       // w |q_j z_j - q_i z_i|^2: z_j ~ r z_i with r = q_i conj(q_j).
       const Complex r = carried(i) * std::conj(carried(j));
       diagonal[i] += w, diagonal[j] += w;
-      triplets.emplace_back(i, j, -w * std::conj(r));
-      triplets.emplace_back(j, i, -w * r);
+      coupling[e.idx()] = -w * std::conj(r);
+      couples[e.idx()] = 1;
       parent[find_root(parent, i)] = find_root(parent, j);
       continue;
     }
@@ -434,7 +477,7 @@ CrossField compute_cross_field(const Model& model, const CrossFieldOptions& opti
     system.component[u] = find_root(parent, u);
     system.free_component[u] = !component_constrained[system.component[u]];
     system.any_free |= system.free_component[u] != 0;
-    triplets.emplace_back(u, u, diagonal[u] + (system.free_component[u] ? shift * system.mass[u] : 0.0));
+    diagonal[u] += system.free_component[u] ? shift * system.mass[u] : 0.0;
   }
   system.rhs = std::move(rhs);
 
@@ -442,9 +485,7 @@ CrossField compute_cross_field(const Model& model, const CrossFieldOptions& opti
   CrossFieldSolve report;
   report.unknowns = n;
   if (n > 0) {
-    system.a.resize(n, n);
-    system.a.setFromTriplets(triplets.begin(), triplets.end());
-    std::vector<Eigen::Triplet<Complex>>().swap(triplets);
+    system.a = assemble_rows(mesh, unknown, vertex_of, diagonal, coupling, couples);
     // The eigenvector of a curve-free component takes 20 solves: one
     // factorization serves them better than as many iterative solves.
     bool solved = false;
