@@ -44,7 +44,7 @@ struct ChangedFace {
 // shape); `quality` gets the worst shape among the changed triangles. The
 // costly fit to the reference comes last, for a winner only.
 bool collapse_passes(const Model& model, HalfedgeHandle h, const CollapseOptions& options,
-                     const ReferenceNormal& reference, const ReferenceFit& fit, double must_beat,
+                     const ReferenceNormal& reference, const ChangeFit& fit, double must_beat,
                      double& quality) {
   const TriMesh& mesh = model.mesh;
   // is_collapse_ok is not const in OpenMesh, but only reads.
@@ -133,10 +133,12 @@ bool collapse_passes(const Model& model, HalfedgeHandle h, const CollapseOptions
       if (dot_after < cos_fold && dot_after < (c.normal_before | g_before) - 1e-9) return false;
     }
   }
-  if (fit)
-    for (const ChangedFace& c : changed)
-      if (!fit(c.corner, c.vertex)) return false;
-  return true;
+  if (!fit) return true;
+  LocalChange change;
+  for (auto f : mesh.vf_range(v0)) change.before.push_back(f);
+  for (const ChangedFace& c : changed) change.after.push_back({c.corner, c.vertex});
+  change.removed = v0;
+  return fit(change);
 }
 
 // The halfedge from the copy c to a copy of model vertex `target` along a feature edge; invalid when none.
@@ -259,7 +261,7 @@ VertexRole vertex_role(const Model& model, VertexHandle v) {
 }
 
 bool collapse_vertex(Model& model, VertexHandle v, const CollapseOptions& options, const ReferenceNormal& reference,
-                     const ReferenceFit& fit) {
+                     const ChangeFit& fit) {
   TriMesh& mesh = model.mesh;
   if (mesh.status(v).deleted()) return false;
   const VertexRole role = vertex_role(model, v);
@@ -308,7 +310,7 @@ bool collapse_vertex(Model& model, VertexHandle v, const CollapseOptions& option
 }
 
 bool swap_ok(const Model& model, EdgeHandle e, const SwapCheck& check, const ReferenceNormal& reference,
-             const ReferenceFit& fit) {
+             const ChangeFit& fit) {
   const TriMesh& mesh = model.mesh;
   if (is_feature_edge(model, e)) return false;
   const HalfedgeHandle h = mesh.halfedge_handle(e, 0), g = mesh.halfedge_handle(e, 1);
@@ -335,11 +337,12 @@ bool swap_ok(const Model& model, EdgeHandle e, const SwapCheck& check, const Ref
       if (r.sqrnorm() > 0 && ((n1 | r) < cos_reference || (n2 | r) < cos_reference)) return false;
     }
   }
-  if (fit) {
-    const VertexHandle va = mesh.from_vertex_handle(h), vb = mesh.to_vertex_handle(h);
-    if (!fit({a, d, c}, {va, vd, vc}) || !fit({d, b, c}, {vd, vb, vc})) return false;
-  }
-  return true;
+  if (!fit) return true;
+  const VertexHandle va = mesh.from_vertex_handle(h), vb = mesh.to_vertex_handle(h);
+  LocalChange change;
+  change.before = {fh, fg};
+  change.after = {{{a, d, c}, {va, vd, vc}}, {{d, b, c}, {vd, vb, vc}}};
+  return fit(change);
 }
 
 }  // namespace lq

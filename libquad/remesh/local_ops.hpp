@@ -8,6 +8,7 @@
 
 #include <array>
 #include <functional>
+#include <vector>
 
 #include "core/model.hpp"
 
@@ -68,17 +69,37 @@ using ReferenceNormal = std::function<Vec3(FaceHandle)>;
 // operation) fits the reference surface (T0): close to it, not folded against it.
 using ReferenceFit = std::function<bool(const std::array<Vec3, 3>& corner, const std::array<VertexHandle, 3>& vertex)>;
 
+// A triangle as an operation would leave it.
+struct NewTriangle {
+  std::array<Vec3, 3> corner;
+  std::array<VertexHandle, 3> vertex;
+};
+
+// One sheet's part of an operation, before it is made: the faces it replaces
+// and the triangles it leaves in their place (a collapse keeps the handles of
+// the faces that stay, a swap both).
+struct LocalChange {
+  std::vector<FaceHandle> before;  // a collapse: the whole fan of the removed vertex; a swap: its two faces
+  std::vector<NewTriangle> after;
+  VertexHandle removed;            // the vertex a collapse removes; invalid for a swap
+};
+
+// Whether a change fits the reference surface (T0) as a whole: its new
+// triangles close to T0 and not folded against it, and what the replaced
+// faces covered of T0 still close to the new ones.
+using ChangeFit = std::function<bool(const LocalChange&)>;
+
 // Removes v (with every copy on other sheets) by collapsing one of its edges
 // onto a neighbour: any neighbour for a surface vertex, one of its two curve
 // neighbours for a curve vertex (the same one on every sheet), never a fixed
 // vertex. Each candidate must pass OpenMesh's topological test and the checks
 // of `options` on every sheet; the one whose worst changed triangle has the
-// best shape wins. With `fit`, every changed triangle must fit too: the
+// best shape wins. With `fit`, every sheet's change must fit too: the
 // removed vertex alone does not bound how far a coarse fan leaves a curved T0,
 // and the T0 face a triangle was cut from need not be the one under it.
 // Returns false (and changes nothing) when none passes.
 bool collapse_vertex(Model& model, VertexHandle v, const CollapseOptions& options = {},
-                     const ReferenceNormal& reference = {}, const ReferenceFit& fit = {});
+                     const ReferenceNormal& reference = {}, const ChangeFit& fit = {});
 
 struct SwapCheck {
   // The two triangles after the swap keep their normals within this many
@@ -91,8 +112,8 @@ struct SwapCheck {
 
 // Whether the non-feature edge e can be swapped: topologically (OpenMesh's
 // test, both triangles on one surface) and geometrically by `check`, and with
-// `fit` both new triangles fit the reference surface.
+// `fit` the change fits the reference surface.
 bool swap_ok(const Model& model, EdgeHandle e, const SwapCheck& check = {}, const ReferenceNormal& reference = {},
-             const ReferenceFit& fit = {});
+             const ChangeFit& fit = {});
 
 }  // namespace lq

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "core/error.hpp"
 #include "quality/triangle_tree.hpp"
-#include "remesh/flip.hpp"
 
 namespace lq {
 namespace {
@@ -31,6 +31,16 @@ double pairing_cost(const std::array<Vec3, 3>& p, const std::array<int, 3>& labe
       return std::abs(angle_at(p[i], p[(i + 1) % 3], p[(i + 2) % 3]) - M_PI / 2) / (M_PI / 2);
   return 0;  // unreachable with two labels
 }
+
+// How far the opposite angles of edge (a, b) sum beyond 180 degrees, with c
+// and d its opposite vertices: positive for an edge that is not Delaunay.
+double delaunay_excess(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  return angle_at(c, a, b) + angle_at(d, b, a) - M_PI;
+}
+
+// A swap is made only for at least this gain (radians or pairing cost): no
+// swaps back and forth over rounding.
+constexpr double kMinSwapGain = 1e-6;
 
 class Remesher {
  public:
@@ -66,7 +76,13 @@ class Remesher {
         t0_adjacent_[f.idx()][k++] = g.is_valid() ? g.idx() : -1;
       }
     }
-    fit_ = [this](const std::array<Vec3, 3>& p, const std::array<VertexHandle, 3>& v) { return fits_t0(p, v); };
+    t0_tree_.emplace(mesh_);
+    for (auto e : mesh_.edges()) {
+      const HalfedgeHandle h = mesh_.halfedge_handle(e, mesh_.is_boundary(mesh_.halfedge_handle(e, 0)) ? 1 : 0);
+      t0_edges_.push_back({mesh_.point(mesh_.from_vertex_handle(h)), mesh_.point(mesh_.to_vertex_handle(h)),
+                           mesh_.face_handle(h)});
+    }
+    fit_ = [this](const LocalChange& change) { return change_fits(change); };
     cos_fit_ = std::cos(options.collapse.max_reference_angle * kDegree);
     collapse_ = options.collapse;
     collapse_.max_distance = options.max_distance_rel * diagonal_;
@@ -77,8 +93,9 @@ class Remesher {
     report_.points = static_cast<int>(points_.points.size());
     insert_corner_and_curve_points();
     insert_surface_points();
+    place_edge_witnesses();
     count_originals();
-    report_.swaps += delaunay_flips(model_, {}, fit_);
+    report_.swaps += delaunay_swaps();
     remove_originals();
     label_kept_originals();
     report_.quality_swaps = quality_swaps();
@@ -116,36 +133,153 @@ class Remesher {
     return (closest_point_on_triangle(p, c[0], c[1], c[2]) - p).norm();
   }
 
-  // Whether a triangle (corners p, vertices v) lies within the distance bar of
-  // T0 at its centroid and within the reference angle of the T0 face nearest
-  // to it there. That face is sought from the T0 faces of its vertices by
-  // steps to a nearer neighbour (T0 can be finer than T1), so the distance is
-  // an upper bound.
-  bool fits_t0(const std::array<Vec3, 3>& p, const std::array<VertexHandle, 3>& v) const {
+  struct T0Hit {
+    int face = -1;
+    double distance = std::numeric_limits<double>::infinity();
+  };
+
+  // The T0 face nearest to p: first steps to nearer neighbours from the T0
+  // faces of `from` (cheap, and an upper bound of the distance), then, when
+  // `exact` (unless p is on T0) or when that bound is beyond the bar, the tree within it.
+  T0Hit nearest_t0(const Vec3& p, const std::array<VertexHandle, 3>& from, bool exact) const {
     constexpr int kMaxSteps = 32;
-    const Vec3 centroid = (p[0] + p[1] + p[2]) / 3;
-    double best = std::numeric_limits<double>::infinity();
-    int nearest = -1;
-    for (VertexHandle u : v) {
+    T0Hit hit;
+    for (VertexHandle u : from) {
       const int f = mesh_.property(vertex_t0_, u);
       if (f < 0) continue;
-      const double d = t0_face_distance(centroid, f);
-      if (d < best) best = d, nearest = f;
+      const double d = t0_face_distance(p, f);
+      if (d < hit.distance) hit = {f, d};
     }
-    for (int step = 0; step < kMaxSteps && nearest >= 0; ++step) {
+    for (int step = 0; step < kMaxSteps && hit.face >= 0; ++step) {
       int next = -1;
-      for (int g : t0_adjacent_[nearest]) {
+      for (int g : t0_adjacent_[hit.face]) {
         if (g < 0) continue;
-        const double d = t0_face_distance(centroid, g);
-        if (d < best) best = d, next = g;
+        const double d = t0_face_distance(p, g);
+        if (d < hit.distance) hit.distance = d, next = g;
       }
       if (next < 0) break;
-      nearest = next;
+      hit.face = next;
     }
-    if (nearest < 0) return true;
-    if (best > collapse_.max_distance) return false;
+    // On T0 (up to rounding) no other face can be nearer.
+    const bool on_t0 = hit.distance <= 1e-12 * diagonal_;
+    if ((exact && !on_t0) || hit.distance > collapse_.max_distance) {
+      const TriangleTree::Result r = t0_tree_->closest(p, FaceHandle(hit.face));
+      if (r.face.is_valid()) hit = {r.face.idx(), r.distance};
+    }
+    return hit;
+  }
+
+  // Whether a new triangle lies within the distance bar of T0 at its centroid
+  // and edge midpoints (where a chord of a curved T0 is furthest: the
+  // circumcentre of an equilateral and of a right triangle), and within the
+  // reference angle of the T0 face nearest to its centroid (the face the fold
+  // measure of T1 uses). A triangle that is off T0 by more than a quarter of the bar
+  // there is sampled finer (a barycentric grid of 4 steps): across a crease of
+  // T0 the furthest point can lie between those samples.
+  bool triangle_fits(const NewTriangle& t) const {
+    constexpr int kFineSteps = 4;
+    const std::array<Vec3, 3>& p = t.corner;
+    const T0Hit at_centroid = nearest_t0((p[0] + p[1] + p[2]) / 3, t.vertex, true);
+    if (at_centroid.face < 0) return true;
+    if (at_centroid.distance > collapse_.max_distance) return false;
     const Vec3 n = ((p[1] - p[0]) % (p[2] - p[0])).normalize_cond();
-    return (n | t0_normals_[nearest]) >= cos_fit_;
+    if ((n | t0_normals_[at_centroid.face]) < cos_fit_) return false;
+    double furthest = at_centroid.distance;
+    for (int i = 0; i < 3; ++i) {
+      const double d = nearest_t0((p[i] + p[(i + 1) % 3]) / 2, t.vertex, false).distance;
+      if (d > collapse_.max_distance) return false;
+      furthest = std::max(furthest, d);
+    }
+    if (furthest <= 0.25 * collapse_.max_distance) return true;
+    for (int i = 0; i <= kFineSteps; ++i)
+      for (int j = 0; i + j <= kFineSteps; ++j) {
+        const int k = kFineSteps - i - j;
+        if (i == kFineSteps || j == kFineSteps || k == kFineSteps) continue;  // the corners
+        if (i % 2 == 0 && j % 2 == 0 && k % 2 == 0) continue;                  // the midpoints, seen
+        const Vec3 x = (i * p[0] + j * p[1] + k * p[2]) / kFineSteps;
+        if (nearest_t0(x, t.vertex, false).distance > collapse_.max_distance) return false;
+      }
+    return true;
+  }
+
+  // Whether a change fits T0 both ways: its triangles close to T0 (above),
+  // and T0 close to them: the removed vertex and every original vertex removed
+  // before whose witness the replaced faces hold (each removed original is a
+  // witness held by the face nearest to it, handed on by every later change).
+  bool change_fits(const LocalChange& change) const {
+    for (const NewTriangle& t : change.after)
+      if (!triangle_fits(t)) return false;
+    const auto covered = [&](const Vec3& w) {
+      for (const NewTriangle& t : change.after)
+        if ((closest_point_on_triangle(w, t.corner[0], t.corner[1], t.corner[2]) - w).norm() <= collapse_.max_distance)
+          return true;
+      return false;
+    };
+    if (change.removed.is_valid() && !covered(mesh_.point(change.removed))) return false;
+    for (FaceHandle f : change.before)
+      if (f.idx() < int(face_witnesses_.size()))
+        for (int w : face_witnesses_[f.idx()])
+          if (!covered(witnesses_[w])) return false;
+    return true;
+  }
+
+  // After a change: the witnesses `moving` go to the nearest face among
+  // `faces` that is left.
+  void hand_over(const std::vector<FaceHandle>& faces, const std::vector<int>& moving) {
+    for (int w : moving) {
+      const Vec3& x = witnesses_[w];
+      FaceHandle best;
+      double best_d = std::numeric_limits<double>::infinity();
+      for (FaceHandle f : faces) {
+        if (mesh_.status(f).deleted()) continue;
+        Vec3 c[3];
+        int k = 0;
+        for (auto u : mesh_.fv_range(f)) c[k++] = mesh_.point(u);
+        const double d = (closest_point_on_triangle(x, c[0], c[1], c[2]) - x).sqrnorm();
+        if (d < best_d) best_d = d, best = f;
+      }
+      if (best.is_valid()) face_witnesses_[best.idx()].push_back(w);
+    }
+  }
+
+  // The witnesses the faces hold, taken from them.
+  std::vector<int> take_witnesses(const std::vector<FaceHandle>& faces) {
+    face_witnesses_.resize(mesh_.n_faces());
+    std::vector<int> moving;
+    for (FaceHandle f : faces) {
+      std::vector<int>& held = face_witnesses_[f.idx()];
+      moving.insert(moving.end(), held.begin(), held.end());
+      held.clear();
+    }
+    return moving;
+  }
+
+  // Collapses the original v away (every copy) when a collapse fits; its
+  // position becomes a witness.
+  bool collapse(VertexHandle v) {
+    std::vector<FaceHandle> fan;
+    std::vector<Vec3> removed;
+    model_.for_each_copy(v, [&](VertexHandle c) {
+      for (auto f : mesh_.vf_range(c)) fan.push_back(f);
+      removed.push_back(mesh_.point(c));
+    });
+    if (!collapse_vertex(model_, v, collapse_, reference_, fit_)) return false;
+    std::vector<int> moving = take_witnesses(fan);
+    for (const Vec3& x : removed) {
+      moving.push_back(static_cast<int>(witnesses_.size()));
+      witnesses_.push_back(x);
+    }
+    hand_over(fan, moving);
+    return true;
+  }
+
+  // Swaps e (checked by the caller) and hands its faces' witnesses on.
+  void swap(EdgeHandle e) {
+    const std::vector<FaceHandle> pair = {mesh_.face_handle(mesh_.halfedge_handle(e, 0)),
+                                          mesh_.face_handle(mesh_.halfedge_handle(e, 1))};
+    const std::vector<int> moving = take_witnesses(pair);
+    mesh_.flip(e);
+    hand_over(pair, moving);
   }
 
   bool is_original(VertexHandle v) const { return mesh_.property(original_, v) != 0; }
@@ -342,6 +476,28 @@ class Remesher {
     }
   }
 
+  // T0 edges are witnesses too, sampled at most kWitnessSpacing times the
+  // distance bar apart: where T1 cuts across a crease of T0, the crease is
+  // furthest from T1 between T0's vertices. Each sample goes to the face of T1
+  // (so far T0 cut by the points) it lies on.
+  void place_edge_witnesses() {
+    constexpr double kWitnessSpacing = 1.5;
+    constexpr int kMaxSamplesPerEdge = 64;  // a bound on the work for long edges
+    record_pieces(faces_seen_);
+    faces_seen_ = mesh_.n_faces();
+    face_witnesses_.assign(mesh_.n_faces(), {});
+    const double spacing = kWitnessSpacing * collapse_.max_distance;
+    for (const T0Edge& e : t0_edges_) {
+      const double length = (e.b - e.a).norm();
+      const int n = std::clamp(static_cast<int>(std::ceil(length / spacing)), 2, kMaxSamplesPerEdge);
+      for (int i = 1; i < n; ++i) {
+        const Vec3 x = e.a + (double(i) / n) * (e.b - e.a);
+        face_witnesses_[locate(e.face, x).idx()].push_back(static_cast<int>(witnesses_.size()));
+        witnesses_.push_back(x);
+      }
+    }
+  }
+
   // Original model vertices left, by role: curve ones first (Algorithm 2).
   std::vector<VertexHandle> originals(VertexRole role) const {
     std::vector<VertexHandle> list;
@@ -375,10 +531,10 @@ class Remesher {
       int removed = 0;
       for (VertexRole role : {VertexRole::curve, VertexRole::surface})
         for (VertexHandle v : originals(role))
-          if (!mesh_.status(v).deleted() && collapse_vertex(model_, v, collapse_, reference_, fit_)) ++removed;
+          if (!mesh_.status(v).deleted() && collapse(v)) ++removed;
       report_.collapses += removed;
       if (removed == 0 && pass > 0) break;
-      report_.swaps += delaunay_flips(model_, {}, fit_);
+      report_.swaps += delaunay_swaps();
       report_.swaps += unlock_swaps();
     }
     report_.originals_removed = report_.originals - count_left();
@@ -403,7 +559,7 @@ class Remesher {
               break;
             }
           if (!chosen.is_valid()) break;
-          mesh_.flip(chosen);
+          swap(chosen);
           ++swaps;
         }
       }
@@ -435,10 +591,7 @@ class Remesher {
   }
 
   double swap_gain(EdgeHandle e) const {
-    const HalfedgeHandle h = mesh_.halfedge_handle(e, 0), g = mesh_.halfedge_handle(e, 1);
-    const VertexHandle a = mesh_.from_vertex_handle(h), b = mesh_.to_vertex_handle(h);
-    const VertexHandle c = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h));
-    const VertexHandle d = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(g));
+    const auto [a, b, c, d] = swap_quad(e);
     const auto cost = [&](VertexHandle x, VertexHandle y, VertexHandle z) {
       return pairing_cost({mesh_.point(x), mesh_.point(y), mesh_.point(z)},
                           {model_.label(x), model_.label(y), model_.label(z)});
@@ -446,7 +599,18 @@ class Remesher {
     return cost(a, b, c) + cost(b, a, d) - cost(a, d, c) - cost(d, b, c);
   }
 
-  int quality_swaps() {
+  // The opposite vertices c (of halfedge 0) and d (of halfedge 1) of edge e = (a, b).
+  std::array<VertexHandle, 4> swap_quad(EdgeHandle e) const {
+    const HalfedgeHandle h = mesh_.halfedge_handle(e, 0), g = mesh_.halfedge_handle(e, 1);
+    return {mesh_.from_vertex_handle(h), mesh_.to_vertex_handle(h),
+            mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h)), mesh_.to_vertex_handle(mesh_.next_halfedge_handle(g))};
+  }
+
+  // Swaps sound edges while `gain` of the swap is positive, each edge at most
+  // max_swaps_per_edge times (the bound); the edges around a swapped one are
+  // looked at again. Returns the swaps.
+  template <class Gain>
+  int swap_while(const SwapCheck& check, const Gain& gain) {
     std::vector<int> swaps_of(mesh_.n_edges(), 0);
     std::vector<char> queued(mesh_.n_edges(), 0);
     std::deque<EdgeHandle> queue;
@@ -461,8 +625,8 @@ class Remesher {
       queue.pop_front();
       queued[e.idx()] = 0;
       if (swaps_of[e.idx()] >= options_.max_swaps_per_edge || is_feature_edge(model_, e)) continue;
-      if (swap_gain(e) <= 1e-6 || !swap_ok(model_, e, options_.swap, reference_, fit_)) continue;
-      mesh_.flip(e);
+      if (gain(e) <= kMinSwapGain || !swap_ok(model_, e, check, reference_, fit_)) continue;
+      swap(e);
       ++swaps_of[e.idx()];
       ++total;
       for (int side = 0; side < 2; ++side)
@@ -473,6 +637,20 @@ class Remesher {
           }
     }
     return total;
+  }
+
+  // A Delaunay swap raises the smallest angle of the pair: no shape bound.
+  int delaunay_swaps() {
+    SwapCheck check = options_.swap;
+    check.min_quality = 0;
+    return swap_while(check, [this](EdgeHandle e) {
+      const auto q = swap_quad(e);
+      return delaunay_excess(mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3]));
+    });
+  }
+
+  int quality_swaps() {
+    return swap_while(options_.swap, [this](EdgeHandle e) { return swap_gain(e); });
   }
 
   RemeshResult finish() {
@@ -503,8 +681,16 @@ class Remesher {
   std::vector<FaceHandle> last_piece_;           // per T0 face: where its last point fell
   std::size_t faces_seen_ = 0;                   // faces already in pieces_
   std::vector<std::array<int, 3>> t0_adjacent_;  // per T0 face: its neighbours across its edges (-1: none)
+  std::optional<TriangleTree> t0_tree_;
+  struct T0Edge {
+    Vec3 a, b;
+    FaceHandle face;  // a face of T0 on it
+  };
+  std::vector<T0Edge> t0_edges_;
+  std::vector<Vec3> witnesses_;                  // positions of the removed originals
+  std::vector<std::vector<int>> face_witnesses_;  // per face: the witnesses it holds
   ReferenceNormal reference_;
-  ReferenceFit fit_;
+  ChangeFit fit_;
   double cos_fit_ = 0;
   double diagonal_ = 0;
   RemeshReport report_;

@@ -24,9 +24,11 @@ struct RemeshOptions {
   // an edge, it splits the edge (a curve edge only for curve points).
   double snap = 1e-3;
   CollapseOptions collapse;  // max_distance is overridden by max_distance_rel
-  // The removed vertex stays within this fraction of T0's bounding-box diagonal
-  // of the triangles that replace it: the Hausdorff bar of T1 (DESIGN.md).
-  double max_distance_rel = 2e-3;
+  // Every operation keeps its new triangles (centroid, edge midpoints) and the
+  // removed T0 vertices and samples of T0's edges they cover within this
+  // fraction of T0's bounding-box diagonal of each other: a margin below the
+  // Hausdorff bar of T1 (2e-3) for what falls between the samples.
+  double max_distance_rel = 1.9e-3;
   SwapCheck swap;        // swaps that help collapses and the final quality swaps
   int max_passes = 8;    // collapse-swap passes; the paper needs two at most on most models
   int max_swaps_per_edge = 4;  // final quality swaps: a bound, not a tuning knob

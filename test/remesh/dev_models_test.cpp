@@ -47,8 +47,8 @@ TEST_CASE("the remesher on the dev models with the generated points", "[remesh][
     WARN("skipped: no dev models at " LQ_DEV_MODELS);
     return;
   }
-  std::printf("%-32s %8s %8s %8s %9s %7s %6s %10s %9s %9s\n", "model", "T0 v", "points", "T1 v", "removed",
-              "passes", "s", "us/vertex", "H 1->0 %", "H 0->1 %");
+  std::printf("%-32s %8s %8s %8s %9s %7s %6s %10s %9s %9s %6s %8s\n", "model", "T0 v", "points", "T1 v", "removed",
+              "passes", "s", "us/vertex", "H 1->0 %", "H 0->1 %", "folds", "right %");
   for (const std::string& name : models) {
     {
       Model t0;
@@ -71,9 +71,10 @@ TEST_CASE("the remesher on the dev models with the generated points", "[remesh][
       // Both sides of the Hausdorff distance, in % of the diagonal (the bar is 0.2).
       const HausdorffDistance h = hausdorff_distance(t1.mesh, t0.mesh);
       const double to_percent = 100 / diagonal(t0.mesh);
-      std::printf("%-32s %8d %8d %8d %8.2f%% %7d %6.2f %10.1f %9.3f %9.3f\n", name.c_str(), t0.num_model_vertices,
-                  r.points, t1.num_model_vertices, 100 * r.removed_fraction(), r.passes, seconds,
-                  1e6 * seconds / std::max(1, t1.num_model_vertices), h.a_to_b * to_percent, h.b_to_a * to_percent);
+      std::printf("%-32s %8d %8d %8d %8.2f%% %7d %6.2f %10.1f %9.3f %9.3f %6d %7.1f%%\n", name.c_str(),
+                  t0.num_model_vertices, r.points, t1.num_model_vertices, 100 * r.removed_fraction(), r.passes,
+                  seconds, 1e6 * seconds / std::max(1, t1.num_model_vertices), h.a_to_b * to_percent,
+                  h.b_to_a * to_percent, folded_triangles(t0.mesh, t1.mesh), 100 * right_angled_fraction(t1.mesh));
       std::fflush(stdout);
       INFO(name);
       check_t1(t0, t1, points, result, {false, 0.99, 0.8});

@@ -113,6 +113,18 @@ inline double right_angled_fraction(const TriMesh& mesh, double tolerance = 15) 
   return total ? double(right) / total : 0;
 }
 
+// Triangles of t1 folded against T0: normal more than 60 degrees from the
+// normal of the T0 face nearest to the triangle's centroid.
+inline int folded_triangles(const TriMesh& t0, const TriMesh& t1) {
+  const TriangleTree tree(t0);
+  int folded = 0;
+  for (auto f : t1.faces()) {
+    const auto hit = tree.closest(t1.calc_face_centroid(f));
+    if ((t1.calc_face_normal(f) | t0.calc_face_normal(hit.face)) < std::cos(60 * M_PI / 180)) ++folded;
+  }
+  return folded;
+}
+
 struct Expectations {
   bool all_removed = true;        // every original vertex goes
   double min_removed = 1.0;       // else at least this fraction
@@ -176,13 +188,7 @@ inline void check_t1(const Model& t0, const Model& t1, const PointSet& points, c
   CHECK(unlabeled == 0);
 
   // Geometry: no fold against T0, close to T0, right angles.
-  const TriangleTree tree(t0.mesh);
-  int folded = 0;
-  for (auto f : mesh.faces()) {
-    const auto hit = tree.closest(mesh.calc_face_centroid(f));
-    if ((mesh.calc_face_normal(f) | t0.mesh.calc_face_normal(hit.face)) < std::cos(60 * M_PI / 180)) ++folded;
-  }
-  CHECK(folded == 0);
+  CHECK(folded_triangles(t0.mesh, mesh) == 0);
   CHECK(hausdorff_distance(mesh, t0.mesh).value() < 0.002 * diag);
   CHECK(right_angled_fraction(mesh) >= expect.min_right_angled);
 
