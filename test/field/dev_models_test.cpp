@@ -1,7 +1,8 @@
 // quad-field on every dev model: the records it writes give a finite unit
 // field aligned with every curve, and a positive size field within its clamps.
 // The field module does not link the classify stage, so the tool does the
-// classification and these checks read its output back.
+// classification and these checks read its output back. Then the multigrid
+// solve, forced on every model, against the direct one.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -14,6 +15,8 @@
 #include <string>
 #include <unistd.h>
 
+#include "classify/classify.hpp"
+#include "core/build.hpp"
 #include "field/field_records.hpp"
 #include "io/model_io.hpp"
 
@@ -118,4 +121,45 @@ TEST_CASE("quad-field on the dev models", "[field][dev]") {
   std::remove((dir + "/out.lq").c_str());
   std::remove((dir + "/stats.json").c_str());
   rmdir(dir.c_str());
+}
+
+TEST_CASE("the multigrid solve on the dev models: the direct solve's singularities", "[field][dev][multigrid]") {
+  const std::vector<std::string> models = dev_models();
+  if (models.empty()) {
+    WARN("skipped: no dev models at " LQ_DEV_MODELS);
+    return;
+  }
+  CrossFieldOptions direct_options, multigrid_options;
+  direct_options.solver = CrossFieldSolver::direct;
+  multigrid_options.multigrid_min_unknowns = 0;
+  std::size_t by_multigrid = 0;
+  for (const std::string& path : models) {
+    INFO(path);
+    Model model = read_model<TriMesh>(path);
+    if (!model.classified) classify(model);
+    compact(model);
+    const CrossField direct = compute_cross_field(model, direct_options);
+    const CrossField iterative = compute_cross_field(model, multigrid_options);
+    CHECK_FALSE(iterative.solve().fell_back);
+    if (iterative.solve().solver == CrossFieldSolver::multigrid) ++by_multigrid;
+    CHECK(iterative.singularities().size() == direct.singularities().size());
+    CHECK(iterative.index4_sum() == direct.index4_sum());
+    // Within 0.01 rad of the direct field, except at the corners of singular
+    // faces, where z nearly vanishes and its angle moves with any residual.
+    std::vector<char> near_singularity(model.mesh.n_vertices(), 0);
+    for (const Singularity& s : iterative.singularities())
+      if (s.face.is_valid())
+        for (auto v : model.mesh.fv_range(s.face)) near_singularity[v.idx()] = 1;
+    double worst = 0;
+    for (auto v : model.mesh.vertices()) {
+      const Vec3 a = direct.direction(v), b = iterative.direction(v);
+      CHECK(std::fabs(b.norm() - 1) < 1e-9);
+      if (near_singularity[v.idx()]) continue;
+      const double angle = std::atan2(OpenMesh::cross(a, b).norm(), std::fabs(OpenMesh::dot(a, b)));
+      worst = std::max(worst, std::min(angle, M_PI / 2 - angle));
+    }
+    CHECK(worst < 1e-2);
+  }
+  // Only models with a curve-free component (or no unknown) keep the direct solve.
+  CHECK(by_multigrid > models.size() / 2);
 }
