@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <limits>
 #include <optional>
 #include <string>
+#include <unordered_map>
 
 #include "core/error.hpp"
 #include "quality/triangle_tree.hpp"
@@ -177,6 +179,22 @@ class Remesher {
   // there is sampled finer (a barycentric grid of 4 steps): across a crease of
   // T0 the furthest point can lie between those samples.
   bool triangle_fits(const NewTriangle& t) const {
+    // Vertices never move once the points are in, so a triangle's answer
+    // holds for good: swaps and collapses that fail are tried again and again.
+    const int first = static_cast<int>(std::min_element(t.vertex.begin(), t.vertex.end()) - t.vertex.begin());
+    std::uint64_t key = 0;
+    for (int i = 0; i < 3; ++i) key = key * kKeyBase + static_cast<std::uint64_t>(t.vertex[(first + i) % 3].idx());
+    const bool keyed = mesh_.n_vertices() < kKeyBase;
+    if (keyed) {
+      const auto known = fit_known_.find(key);
+      if (known != fit_known_.end()) return known->second;
+    }
+    const bool fits = triangle_fits_t0(t);
+    if (keyed) fit_known_.emplace(key, fits);
+    return fits;
+  }
+
+  bool triangle_fits_t0(const NewTriangle& t) const {
     constexpr int kFineSteps = 4;
     const std::array<Vec3, 3>& p = t.corner;
     const T0Hit at_centroid = nearest_t0((p[0] + p[1] + p[2]) / 3, t.vertex, true);
@@ -682,6 +700,8 @@ class Remesher {
   std::size_t faces_seen_ = 0;                   // faces already in pieces_
   std::vector<std::array<int, 3>> t0_adjacent_;  // per T0 face: its neighbours across its edges (-1: none)
   std::optional<TriangleTree> t0_tree_;
+  static constexpr std::uint64_t kKeyBase = std::uint64_t(1) << 21;  // a triangle's key: 3 vertex indices below it
+  mutable std::unordered_map<std::uint64_t, bool> fit_known_;  // triangle key (in circulator order) -> fits
   struct T0Edge {
     Vec3 a, b;
     FaceHandle face;  // a face of T0 on it

@@ -1,12 +1,12 @@
 // The remesher on every dev model with the real points (classify, field,
 // generate_points at the default size, 1% of the diagonal): T1 keeps every
 // property of check_t1, at least 99% of T0's vertices go. Prints one line a
-// model (removed fraction, seconds per output vertex, both sides of the
-// Hausdorff distance).
+// model (removed fraction, CPU seconds and us per output vertex, both sides of
+// the Hausdorff distance, folds, right-angled share).
 #include <catch2/catch.hpp>
 
-#include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <dirent.h>
 #include <string>
 
@@ -64,9 +64,15 @@ TEST_CASE("the remesher on the dev models with the generated points", "[remesh][
       const SizeField size = compute_size_field(t0, SizeOptions{});
       const PointSet points = generate_points(t0, cross, size);
       Model t1 = t0;
-      const auto start = std::chrono::steady_clock::now();
+      // CPU time of this thread: the machine is shared, wall time says little.
+      const auto cpu_seconds = [] {
+        timespec t;
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+        return t.tv_sec + 1e-9 * t.tv_nsec;
+      };
+      const double start = cpu_seconds();
       const RemeshResult result = remesh_to_points(t1, points);
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double seconds = cpu_seconds() - start;
       const RemeshReport& r = result.report;
       // Both sides of the Hausdorff distance, in % of the diagonal (the bar is 0.2).
       const HausdorffDistance h = hausdorff_distance(t1.mesh, t0.mesh);
