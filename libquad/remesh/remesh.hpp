@@ -28,7 +28,7 @@ struct RemeshOptions {
   // removed T0 vertices and samples of T0's edges they cover within this
   // fraction of T0's bounding-box diagonal of each other: a margin below the
   // Hausdorff bar of T1 (2e-3) for what falls between the samples.
-  double max_distance_rel = 1.9e-3;
+  double max_distance_rel = 1.8e-3;
   SwapCheck swap;        // swaps that help collapses and the final quality swaps
   int max_passes = 8;    // collapse-swap passes; the paper needs two at most on most models
   int max_swaps_per_edge = 4;  // final quality swaps: a bound, not a tuning knob

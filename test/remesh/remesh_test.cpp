@@ -92,14 +92,16 @@ TEST_CASE("two boxes: the shared square's curves stay conforming on their three 
   CHECK(t1.num_model_vertices == int(points.points.size()));
 }
 
-// Points 11.25 degrees apart around: their chords stay within 0.2% of the diagonal of T0.
+// Points 9 degrees apart around, never on a T0 vertex (7.5 degrees apart):
+// their chords stay within 0.14% of the diagonal of the faceted tube, under the
+// remesher's tolerance (0.18%).
 TEST_CASE("a cylinder: two boundary loops, points projected onto the faceted tube", "[remesh]") {
   const Model t0 = classified(shapes::cylinder(1, 2, 48, 6));
   std::vector<std::pair<Vec3, int>> positions;
-  const int around = 32, rows = 9;
+  const int around = 40, rows = 9;
   for (int j = 0; j <= rows; ++j)
     for (int i = 0; i < around; ++i) {
-      const double a = 2 * M_PI * (i + 0.5) / around;
+      const double a = 2 * M_PI * (i + 0.25) / around;
       positions.push_back({Vec3(std::cos(a), std::sin(a), 2.0 * j / rows), (i + j) % 2});
     }
   const PointSet points = point_set(t0, positions);
