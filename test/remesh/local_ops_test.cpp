@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -259,4 +260,57 @@ TEST_CASE("no collapse or swap joins two vertices another sheet already joins", 
   REQUIRE(collapse_vertex(c.model, c.v, any));
   CHECK(doubled_edges(c.model) == 0);
   CHECK(counts(c.model).faces == 6);
+}
+
+TEST_CASE("a collapse's fit sees each candidate whole: the fan it replaces, the triangles it leaves", "[remesh]") {
+  Model model = classified(shapes::square(2));
+  const VertexHandle v = vertex_at(model, Vec3(0.5, 0.5, 0));
+  const int fan = int(model.mesh.valence(v));
+  std::vector<LocalChange> seen;
+  const ChangeFit refuse = [&](const LocalChange& change) {
+    seen.push_back(change);
+    return false;
+  };
+  CHECK_FALSE(collapse_vertex(model, v, {}, {}, refuse));
+  CHECK_FALSE(model.mesh.status(v).deleted());
+  REQUIRE(!seen.empty());
+  for (const LocalChange& change : seen) {
+    CHECK(change.removed == v);
+    CHECK(int(change.before.size()) == fan);
+    CHECK(int(change.after.size()) == fan - 2);
+    for (const NewTriangle& t : change.after)
+      for (int k = 0; k < 3; ++k) {
+        CHECK(t.vertex[k] != v);
+        CHECK(t.corner[k] == model.mesh.point(t.vertex[k]));
+      }
+  }
+  const ChangeFit accept = [](const LocalChange&) { return true; };
+  REQUIRE(collapse_vertex(model, v, {}, {}, accept));
+  CHECK(counts(model).faces == 6);
+}
+
+TEST_CASE("a swap's fit sees its two faces and the two triangles that replace them", "[remesh]") {
+  Model model = classified(shapes::square(2));
+  EdgeHandle inner;
+  for (auto e : model.mesh.edges())
+    if (!is_feature_edge(model, e) && swap_ok(model, e)) inner = e;
+  REQUIRE(inner.is_valid());
+  LocalChange seen;
+  const ChangeFit refuse = [&](const LocalChange& change) {
+    seen = change;
+    return false;
+  };
+  CHECK_FALSE(swap_ok(model, inner, {}, {}, refuse));
+  const FaceHandle f0 = model.mesh.face_handle(model.mesh.halfedge_handle(inner, 0));
+  const FaceHandle f1 = model.mesh.face_handle(model.mesh.halfedge_handle(inner, 1));
+  CHECK(seen.before == std::vector<FaceHandle>{f0, f1});
+  CHECK_FALSE(seen.removed.is_valid());
+  REQUIRE(seen.after.size() == 2);
+  // The new triangles share the other diagonal: the vertices opposite the edge.
+  const VertexHandle c = model.mesh.opposite_vh(model.mesh.halfedge_handle(inner, 0));
+  const VertexHandle d = model.mesh.opposite_vh(model.mesh.halfedge_handle(inner, 1));
+  for (const NewTriangle& t : seen.after) {
+    CHECK(std::count(t.vertex.begin(), t.vertex.end(), c) == 1);
+    CHECK(std::count(t.vertex.begin(), t.vertex.end(), d) == 1);
+  }
 }
