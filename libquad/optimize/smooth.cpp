@@ -86,6 +86,7 @@ class Smoother {
   void rotate_edges();
   void split_low_quads();
   void jump_out_of_tangles();
+  void collapse_low_quads();
 
   // Positions and projection hints, to revert a whole pass.
   struct Snapshot {
@@ -305,6 +306,14 @@ class Smoother {
   bool try_hexagon_fix(VertexHandle v, HalfedgeHandle shared);
   bool try_inner_quad_split(FaceHandle f);
   bool try_rotate_edge(HalfedgeHandle shared);
+  bool try_diagonal_collapse(FaceHandle f, int gone_corner);
+  // Whether v can lose one edge: an interior vertex must keep three (two would
+  // be a doublet), one on a curve or boundary two.
+  bool keeps_enough_edges(VertexHandle v) const {
+    bool on_curve = false;
+    for (auto h : mesh_.voh_range(v)) on_curve = on_curve || splits_fan(h);
+    return mesh_.valence(v) >= (on_curve ? 3u : 4u);
+  }
 
   QuadModel& quads_;
   PolyMesh& mesh_;
@@ -780,6 +789,107 @@ void Smoother::jump_out_of_tangles() {
   }
 }
 
+// A quad that no move untangles (a bow tie among tiny features of T0, a flat
+// quad between curves whose labels are all forced) goes by the collapse of a
+// diagonal: its corner `gone` (a free surface vertex) merges into the opposite
+// corner `kept`, which has its label, so the mesh stays all-quad and
+// bipartite. The faces around `gone` take `kept` in its place; `kept` stays
+// where it is when it cannot move, else takes the best of its place, gone's
+// and their midpoint, and is optimised from there. Undone unless the faces
+// around the merged vertex are less tangled than those of the two corners were.
+bool Smoother::try_diagonal_collapse(FaceHandle f, int gone_corner) {
+  const Quad q = quad(f);
+  const VertexHandle gone = q[gone_corner], kept = q[(gone_corner + 2) % 4];
+  const VertexHandle side_a = q[(gone_corner + 1) % 4], side_b = q[(gone_corner + 3) % 4];
+  if (mobility(gone).freedom != Freedom::Surface || quads_.has_copies(kept)) return false;
+  // The side corners keep one edge of the two they had to the diagonal.
+  if (!keeps_enough_edges(side_a) || !keeps_enough_edges(side_b)) return false;
+  // A neighbour of both corners (besides the side ones) would get two edges to kept.
+  for (auto w : mesh_.vv_range(gone))
+    if (w != side_a && w != side_b && mesh_.find_halfedge(kept, w).is_valid()) return false;
+  std::vector<FaceHandle> old_faces = {f};
+  std::vector<Quad> old_quads = {q}, new_quads;
+  for (FaceHandle g : mesh_.vf_range(gone)) {
+    if (g == f) continue;
+    Quad merged = quad(g);
+    old_faces.push_back(g);
+    old_quads.push_back(merged);
+    std::replace(merged.begin(), merged.end(), gone, kept);
+    if (std::set<VertexHandle>(merged.begin(), merged.end()).size() != 4) return false;
+    new_quads.push_back(merged);
+  }
+  std::set<FaceHandle> region(old_faces.begin(), old_faces.end());
+  for (FaceHandle g : faces_around(kept)) region.insert(g);
+  const Tangle before = tangle(std::vector<FaceHandle>(region.begin(), region.end()));
+  const Vec3 gone_point = mesh_.point(gone), kept_point = mesh_.point(kept);
+  const int kept_hint = hint(kept);
+  const int surface = quads_.surface(f);
+  const std::vector<FaceHandle> added = replace_faces(old_faces, new_quads, surface);
+  if (added.empty()) return false;
+
+  const std::vector<FaceHandle> merged = faces_around(kept);
+  if (const Mobility m = mobility(kept); m.freedom != Freedom::Fixed) {
+    Neighbourhood around = neighbourhood(kept, merged);
+    Vec3 best_point = kept_point;
+    Tangle best = tangle_at(around, kept_point);
+    for (const Vec3& p : {gone_point, 0.5 * (gone_point + kept_point)}) {
+      const Vec3 trial = project(kept, m, p);
+      if (const Tangle t = tangle_at(around, trial); t.better_than(best)) best = t, best_point = trial;
+    }
+    quads_.set_point(kept, best_point);
+    touch(kept);
+    for (FaceHandle g : merged) set_reference_normal(g);
+    constexpr int kRounds = 3;
+    for (int round = 0; round < kRounds; ++round) optimize_vertex(kept);
+  }
+  for (FaceHandle g : merged) set_reference_normal(g);
+  if (tangle(merged).better_than(before)) {
+    mesh_.delete_vertex(gone, false);
+    return true;
+  }
+  quads_.set_point(kept, kept_point);
+  hint(kept) = kept_hint;
+  touch(kept);
+  if (replace_faces(added, old_quads, surface).empty()) {  // kept: the old faces do not fit back
+    mesh_.delete_vertex(gone, false);
+    return true;
+  }
+  for (FaceHandle g : faces_around(kept)) set_reference_normal(g);
+  return false;
+}
+
+// Diagonal collapses at every quad still tangled (inverted, or folded over
+// T0) or below collapse_below (a needle: two opposite corners nearly on each
+// other), its shorter diagonal first, a bounded number of sweeps.
+void Smoother::collapse_low_quads() {
+  update_reference_normals();
+  auto tangled = [&](FaceHandle f) {
+    const Tangle t = tangle({f});
+    return t.inverted + t.folded > 0 || t.min_sj < options_.collapse_below;
+  };
+  for (int round = 0; round < options_.untangle_rounds; ++round) {
+    std::vector<FaceHandle> candidates;
+    for (auto f : mesh_.faces())
+      if (tangled(f)) candidates.push_back(f);
+    int collapsed = 0;
+    for (FaceHandle f : candidates) {
+      if (mesh_.status(f).deleted() || !tangled(f)) continue;
+      const Quad q = quad(f);
+      const int shorter = (mesh_.point(q[0]) - mesh_.point(q[2])).sqrnorm() <=
+                                  (mesh_.point(q[1]) - mesh_.point(q[3])).sqrnorm()
+                              ? 0
+                              : 1;
+      for (int gone : {shorter, shorter + 2, 1 - shorter, 3 - shorter})
+        if (try_diagonal_collapse(f, gone)) {
+          ++collapsed;
+          break;
+        }
+    }
+    report_.diagonals_collapsed += collapsed;
+    if (collapsed == 0) return;
+  }
+}
+
 // The quads Q and N on either side of `shared` form a hexagon H0..H5 (H0 the
 // end of shared, Q = H0..H3, N = H3, H4, H5, H0). Its other two splits into
 // two quads, along H1-H4 or H2-H5, keep every edge joining opposite labels
@@ -790,14 +900,8 @@ bool Smoother::try_rotate_edge(HalfedgeHandle shared) {
   std::array<VertexHandle, 6> H;
   if (!hexagon_of(shared, H)) return false;
   const FaceHandle q = mesh_.face_handle(shared), n = mesh_.opposite_face_handle(shared);
-  // The old diagonal's ends lose an edge each: an interior one must keep
-  // three (two would be a doublet), one on a curve or boundary two.
-  auto keeps_enough = [&](VertexHandle v) {
-    bool on_curve = false;
-    for (auto h : mesh_.voh_range(v)) on_curve = on_curve || splits_fan(h);
-    return mesh_.valence(v) >= (on_curve ? 3u : 4u);
-  };
-  if (!keeps_enough(H[0]) || !keeps_enough(H[3])) return false;
+  // The old diagonal's ends lose an edge each.
+  if (!keeps_enough_edges(H[0]) || !keeps_enough_edges(H[3])) return false;
 
   Vec3 normal = reference_[q.idx()] + reference_[n.idx()];
   if (!(normal.norm() > 0)) normal = principal_normal(q) + principal_normal(n);
@@ -914,6 +1018,8 @@ void smooth_quads(QuadModel& quads, const Model& t0, const SmoothOptions& option
     smoother.untangle();
     smoother.rotate_edges();
     smoother.untangle();
+    smoother.jump_out_of_tangles();
+    smoother.collapse_low_quads();
     smoother.split_low_quads();
     smoother.jump_out_of_tangles();
   }

@@ -13,6 +13,8 @@ struct SmoothOptions {
   double sj_floor = 0.2;      // a move may lower its local minimum sj, but not below this
   double flat_angle = 150.0;  // degrees: a lone quad at a curve vertex this open is flat
   int untangle_rounds = 10;   // optimisation rounds over the vertices of quads below sj_floor
+  double collapse_below = 0.05;  // a quad tangled or below this sj may go by a diagonal
+                                 // collapse, kept when it raises the local minimum
 };
 
 struct SmoothReport {
@@ -22,6 +24,7 @@ struct SmoothReport {
   int passes_reverted = 0;      // further passes that lowered the minimum sj
   int vertices_untangled = 0;   // optimisation moves accepted by the untangling step
   int edges_rotated = 0;        // quad pairs re-split along another hexagon diagonal
+  int diagonals_collapsed = 0;  // tangled quads removed by merging two opposite corners
   int inner_splits = 0;         // quads still below sj_floor at the end split into five (an inner quad)
   int inverted_after = 0;       // quads still with sj <= 0 at the end
   double sj_min_before = 0, sj_min_after = 0;
@@ -34,7 +37,9 @@ struct SmoothReport {
 // last, with cleanup, the vertices of quads below sj_floor are optimised
 // (fewer inverted quads around them, then a higher minimum sj), inverted quads
 // that no move fixes have an edge rotated (their pair with a neighbour re-split
-// along another hexagon diagonal), and the optimisation runs again. sj is measured against T0's
+// along another hexagon diagonal), and the optimisation runs again; quads
+// still tangled go by the collapse of a diagonal (a free corner merged into
+// the opposite one) when that leaves their region less tangled. sj is measured against T0's
 // orientation, so a quad folded over the surface counts as inverted.
 // Quads and T0 must share surface and curve ids. Throws InputError when a quad
 // surface or curve has no counterpart in t0, or a face is not a quad.

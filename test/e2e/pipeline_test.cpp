@@ -208,7 +208,7 @@ TEST_CASE("dev models mesh to valid all-quad meshes: frontal method", "[e2e][dev
   // direct method).
   OpenWork open;
   open.validity = {"bad_c3d_beetle.obj", "bad_c3d_teapot.obj", "bad_thingi10k_138207.stl",
-                   "cad_gmsh_t13_data.stl", "open_c3d_stanford-bunny.obj", "org_c3d_cheburashka.obj"};
+                   "cad_gmsh_t13_data.stl", "org_c3d_cheburashka.obj"};
   open.distance = {"bad_c3d_beetle.obj", "cad_gmsh_t13_data.stl", "bad_thingi10k_73342.stl"};
   open.topology = {"bad_c3d_beetle.obj"};
   check_dev_models(Method::frontal, open);
@@ -219,8 +219,7 @@ TEST_CASE("dev models mesh to valid all-quad meshes: direct method", "[e2e][dev]
   // still leaves quads with sj <= 0 on these (forced flat configurations and
   // folds of the refined triangulation that smoothing does not undo).
   OpenWork open;
-  open.validity = {"bad_thingi10k_138207.stl", "bad_thingi10k_73342.stl", "cad_gmsh_t13_data.stl",
-                   "mv_gmsh_t20_slices.msh", "open_c3d_stanford-bunny.obj"};
+  open.validity = {"bad_thingi10k_73342.stl", "cad_gmsh_t13_data.stl", "open_c3d_stanford-bunny.obj"};
   // beetle's refined T0 does not reproduce the sheets along two of its
   // non-manifold curves, and is 0.6% of the diagonal away from T0.
   open.distance = {"bad_c3d_beetle.obj"};

@@ -417,3 +417,39 @@ TEST_CASE("a row of vertices pushed past their neighbours untangles", "[smooth]"
   CHECK(report.edges_rotated == 0);
   CHECK(quads.mesh.n_faces() == n * n);
 }
+
+TEST_CASE("a quad flat at a fixed vertex goes by the collapse of its diagonal", "[smooth]") {
+  // The 2 x 2 square grid of [0, 2]^2 with its centre C = (1, 1) split in two:
+  // the quad Q = (C, (1, 0), A, (1, 2)) is straight at C whatever A does, and
+  // C is a corner, so no move makes Q valid. Merging A into C (both label 0)
+  // gives back the four unit squares.
+  MeshSoup soup;
+  soup.points = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0), Vec3(2, 1, 0), Vec3(2, 2, 0),
+                 Vec3(1, 2, 0), Vec3(0, 2, 0), Vec3(0, 1, 0), Vec3(1, 1, 0), Vec3(1.5, 1, 0)};
+  soup.add_face({0, 1, 8, 7});
+  soup.add_face({7, 8, 5, 6});
+  soup.add_face({8, 1, 9, 5});
+  soup.add_face({1, 2, 3, 9});
+  soup.add_face({9, 3, 4, 5});
+  QuadModel quads = build_model<PolyMesh>(soup);
+  std::vector<Vec3> corners(soup.points.begin(), soup.points.begin() + 9);
+  mark(quads, rectangle_sides(2, 0, 2), corners);
+  for (auto v : quads.mesh.vertices()) {
+    const Vec3 p = quads.mesh.point(v);
+    quads.set_label(v, static_cast<int>(std::floor(p[0] + p[1])) % 2);  // A (1.5, 1): 0 like C
+  }
+  REQUIRE(scaled_jacobian(soup.points[8], soup.points[1], soup.points[9], soup.points[5]) <= 1e-12);
+
+  SmoothReport report;
+  smooth_quads(quads, rectangle_t0(0, 2, 0, 2, 4), {}, &report);
+
+  CHECK(report.diagonals_collapsed == 1);
+  CHECK(report.inner_splits == 0);
+  CHECK(report.inverted_after == 0);
+  CHECK(quads.mesh.n_faces() == 4);
+  CHECK(quads.mesh.n_vertices() == 9);
+  CHECK(all_quad(quads));
+  CHECK(min_sj(quads) > 0.999);
+  for (auto e : quads.mesh.edges()) CHECK(quads.label(e.v0()) != quads.label(e.v1()));
+  for (auto v : quads.mesh.vertices()) CHECK(quads.is_corner(v));
+}
