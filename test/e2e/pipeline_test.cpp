@@ -153,15 +153,9 @@ TEST_CASE("bundled models mesh to valid all-quad meshes", "[e2e]") {
 }
 
 TEST_CASE("bundled models at a coarse size", "[e2e]") {
-  // At 2% of the diagonal, sizes near the bracket's hole radii, pairing the
-  // remeshed bracket leaves one quad that smoothing does not untangle (open:
-  // the stress work of sizes far above feature sizes). It must still mesh
-  // all-quad with its topology and curves.
-  for (const std::string& path : models_in(LQ_SOURCE_DIR "/models")) {
-    Bars bars;
-    bars.validity = path.find("bracket") == std::string::npos;
-    check_bars(mesh_file(path, 0.02), path, bars);
-  }
+  // At 2% of the diagonal, sizes near the bracket's hole radii: pairing the
+  // remeshed bracket leaves a quad that only a diagonal collapse untangles.
+  for (const std::string& path : models_in(LQ_SOURCE_DIR "/models")) check_bars(mesh_file(path, 0.02), path);
 }
 
 namespace {
