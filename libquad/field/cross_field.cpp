@@ -322,7 +322,11 @@ Eigen::VectorXcd direct_solution(const System& system, const CrossFieldOptions& 
   std::uniform_real_distribution<double> uniform(-1, 1);
   Eigen::VectorXcd x = Eigen::VectorXcd::Zero(n);
   for (int u = 0; u < n; ++u)
-    if (system.free_component[u]) x[u] = Complex(uniform(random), uniform(random));
+    if (system.free_component[u]) {
+      // Drawn in sequence: the order of a call's arguments is the compiler's.
+      const double imaginary = uniform(random), real = uniform(random);
+      x[u] = Complex(real, imaginary);
+    }
   std::vector<double> norm2(n);
   for (int iteration = 0; iteration < options.power_iterations; ++iteration) {
     for (int u = 0; u < n; ++u) x[u] *= system.mass[u];

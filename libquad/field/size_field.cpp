@@ -208,7 +208,10 @@ void grade(const Model& model, double gradation, std::vector<double>& h) {
     }
   };
   while (!queue.empty()) {
-    const auto [size, index] = queue.top();
+    // Not a structured binding: the copy lambda below captures size, which
+    // C++17 allows for plain variables only (clang enforces it).
+    const double size = queue.top().first;
+    const int index = queue.top().second;
     queue.pop();
     if (settled[index] || size > h[index]) continue;
     settled[index] = 1;
