@@ -84,7 +84,11 @@ int main(int argc, char** argv) {
            << "  \"field\": {\"singularities\": " << field.singularities().size() << ", \"singular_faces\": "
            << singular_faces << ", \"singular_vertices\": " << singular_vertices
            << ", \"index4_sum\": " << field.index4_sum() << ", \"size_min\": " << sizes.min()
-           << ", \"size_max\": " << sizes.max() << "},\n"
+           << ", \"size_max\": " << sizes.max() << ", \"solver\": \""
+           << (field.solve().solver == lq::CrossFieldSolver::multigrid ? "multigrid" : "direct")
+           << "\", \"fell_back\": " << (field.solve().fell_back ? "true" : "false")
+           << ", \"iterations\": " << field.solve().iterations << ", \"unknowns\": " << field.solve().unknowns
+           << "},\n"
            << "  \"time_s\": {\"read\": " << t_read << ", \"classify\": " << t_classify << ", \"field\": " << t_field
            << ", \"write\": " << t_write << ", \"total\": " << clock.total() << "}\n}\n";
       lq::write_text_file(cmd.text("--stats"), json.str());
