@@ -11,6 +11,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(LQ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LQ_BUILD_TESTS "Build the Catch2 tests" ON)
+option(LQ_FUZZ "Also build the libFuzzer harnesses of test/fuzz (clang; implies LQ_SANITIZE)" OFF)
 
 find_package(OpenMesh REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -37,6 +38,15 @@ target_compile_definitions(lq_deps INTERFACE _USE_MATH_DEFINES)
 # GCC 12 flags OpenMesh's inlined PropertyT<Vec3d>::push_back in every file
 # that builds a mesh: a false positive in a header we do not own.
 target_compile_options(lq_deps INTERFACE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+if(LQ_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LQ_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++ (scripts/fuzz does)")
+  endif()
+  set(LQ_SANITIZE ON)
+  # Coverage instrumentation for libFuzzer everywhere; harmless in the tests,
+  # which then share this one sanitizer build.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(LQ_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -75,6 +85,9 @@ foreach(source ${tool_sources})
   target_link_libraries(${tool} PRIVATE lq_pipeline)
 endforeach()
 
+if(LQ_FUZZ)
+  add_subdirectory(test/fuzz)
+endif()
 if(LQ_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)
