@@ -163,13 +163,64 @@ int find_root(std::vector<int>& parent, int x) {
   return x;
 }
 
+// Whether z lies on the closed upper side of the branch cut of arg (the
+// negative real axis, where arg = pi, belongs to it).
+bool upper_side(const Complex& z) { return z.imag() > 0 || (z.imag() == 0 && z.real() < 0); }
+
+// The full turns that the short step from a to b (b = a times a factor whose
+// imaginary part is sign_of_step) gains over the branch cut: +1 counter-
+// clockwise across the negative real axis, -1 clockwise, else 0. Summed over a
+// closed loop, the winding of the loop without any arg; the real parts keep a
+// tiny step across the positive real axis from counting.
+int cut_crossing(const Complex& a, const Complex& b, double sign_of_step) {
+  if (!(a.real() < 0 || b.real() < 0)) return 0;
+  const bool from_upper = upper_side(a), to_upper = upper_side(b);
+  if (from_upper && !to_upper && !std::signbit(sign_of_step)) return 1;
+  if (!from_upper && to_upper && std::signbit(sign_of_step)) return -1;
+  return 0;
+}
+
+// Winding of the closed loop z[0] -> z[1] -> ... -> z[0], each step the short
+// arc, in full turns: the rounded sum of the steps' arg, counted as crossings
+// of the branch cut (no trigonometry) unless a point is zero (arg 0 then).
+template <int count>
+int loop_winding(const Complex (&z)[count]) {
+  bool any_zero = false;
+  for (const Complex& c : z) any_zero |= c == 0.0;
+  if (any_zero) {
+    double turn = 0;
+    for (int k = 0; k < count; ++k) turn += std::arg(z[(k + 1) % count] * std::conj(z[k]));
+    return static_cast<int>(std::lround(turn / (2 * M_PI)));
+  }
+  int turns = 0;
+  for (int k = 0; k < count; ++k) {
+    const Complex& a = z[k];
+    const Complex& b = z[(k + 1) % count];
+    turns += cut_crossing(a, b, (b * std::conj(a)).imag());
+  }
+  return turns;
+}
+
 // Winding of the interpolant along the boundary of face f, in turns of
 // e^{4i psi}: the cross index times 4.
-int face_winding4(const CrossField::FaceCrosses& fc) {
-  double turn = 0;
-  for (int k = 0; k < 3; ++k) turn += std::arg(fc.u[(k + 1) % 3] * std::conj(fc.u[k]));
-  return static_cast<int>(std::lround(turn / (2 * M_PI)));
-}
+int face_winding4(const CrossField::FaceCrosses& fc) { return loop_winding(fc.u); }
+
+// A sum of arg(step) kept without trigonometry: the product of the steps
+// and the full turns it gained over the branch cut; arg once at the end.
+struct TurnSum {
+  Complex product = 1;
+  int turns = 0;
+  void add(const Complex& step) {
+    if (step == 0.0) return;  // arg(0) = 0
+    const Complex next = product * step;
+    turns += cut_crossing(product, next, step.imag());
+    product = next;
+  }
+  double value() const {
+    const double arg = product.imag() == 0 && product.real() < 0 ? M_PI : std::arg(product);
+    return arg + 2 * M_PI * turns;
+  }
+};
 
 // What face(h) sees at the two ends of halfedge h: its corner crosses at
 // from(h) and to(h) measured from the direction of h's edge (the hinge between
@@ -222,18 +273,17 @@ std::vector<Singularity> find_singularities(const Model& model, const CrossField
   std::vector<int> index4(mesh.n_faces(), 0);
   for (auto f : mesh.faces())
     if (!f.deleted()) index4[f.idx()] = face_winding4(field.face_crosses(f));
-  std::vector<double> jumps(mesh.n_vertices(), 0.0);
+  std::vector<TurnSum> jumps(mesh.n_vertices());
   for (auto e : mesh.edges()) {
     if (e.deleted() || is_feature(model, e)) continue;
     const HalfedgeHandle h = mesh.halfedge_handle(e, 0), o = mesh.opposite_halfedge_handle(h);
     const EdgeView& f = views[h.idx()];  // f sees i at f.from, j at f.to
     const EdgeView& g = views[o.idx()];  // g sees j at g.from, i at g.to
-    const double jump_i = std::arg(f.from * std::conj(g.to));  // counterclockwise about i: from g to f
-    const double jump_j = std::arg(g.from * std::conj(f.to));
-    jumps[mesh.from_vertex_handle(h).idx()] += jump_i;
-    jumps[mesh.to_vertex_handle(h).idx()] += jump_j;
-    const double along = std::arg(f.to * std::conj(f.from)) + std::arg(g.to * std::conj(g.from));
-    const int turns = static_cast<int>(std::lround((along + jump_i + jump_j) / (2 * M_PI)));
+    jumps[mesh.from_vertex_handle(h).idx()].add(f.from * std::conj(g.to));  // counterclockwise about i: from g to f
+    jumps[mesh.to_vertex_handle(h).idx()].add(g.from * std::conj(f.to));
+    // Along f, the jump at j, along g, the jump at i: a closed loop.
+    const Complex loop[4] = {f.from, f.to, g.from, g.to};
+    const int turns = loop_winding(loop);
     if (turns != 0) index4[(f.middle <= g.middle ? mesh.face_handle(h) : mesh.face_handle(o)).idx()] -= turns;
   }
   std::vector<Singularity> singularities;
@@ -242,7 +292,7 @@ std::vector<Singularity> find_singularities(const Model& model, const CrossField
   for (auto v : mesh.vertices()) {
     if (v.deleted() || on_feature[v.idx()] || mesh.is_isolated(v)) continue;
     const double defect = 2 * M_PI - angle_sum[v.idx()];
-    const int i4 = static_cast<int>(std::lround((jumps[v.idx()] + 4 * defect) / (2 * M_PI)));
+    const int i4 = static_cast<int>(std::lround((jumps[v.idx()].value() + 4 * defect) / (2 * M_PI)));
     if (i4 != 0) singularities.push_back({FaceHandle(), v, i4});
   }
   return singularities;
