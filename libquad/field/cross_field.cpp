@@ -232,11 +232,12 @@ struct EdgeView {
 };
 
 // One pass over the faces: the edge views of every halfedge and, per free
-// vertex, the sum of its corner angles.
+// vertex, minus four times the sum of its corner angles (each corner angle
+// added as four steps of e^{-i angle}: no acos).
 void edge_views(const TriMesh& mesh, const CrossField& field, const std::vector<char>& on_feature,
-                std::vector<EdgeView>& views, std::vector<double>& angle_sum) {
+                std::vector<EdgeView>& views, std::vector<TurnSum>& turning) {
   views.assign(mesh.n_halfedges(), EdgeView());
-  angle_sum.assign(mesh.n_vertices(), 0.0);
+  turning.assign(mesh.n_vertices(), TurnSum());
   for (auto f : mesh.faces()) {
     if (f.deleted()) continue;
     const CrossField::FaceCrosses& fc = field.face_crosses(f);
@@ -251,8 +252,13 @@ void edge_views(const TriMesh& mesh, const CrossField& field, const std::vector<
       const Complex edge = std::conj(power4(direction[k], frame));
       views[halfedge[k].idx()] = {fc.u[k] * edge, fc.u[next] * edge, std::norm(fc.u[k] + fc.u[next])};
       const int v = mesh.from_vertex_handle(halfedge[k]).idx();
-      if (!on_feature[v])
-        angle_sum[v] += std::acos(std::clamp(-OpenMesh::dot(direction[k], direction[prev]), -1.0, 1.0));
+      if (on_feature[v]) continue;
+      // e^{i angle} of the corner between the edge out and the edge in; a
+      // corner with a zero edge counts a right angle, as acos(0) did.
+      const Complex corner(-OpenMesh::dot(direction[k], direction[prev]),
+                           OpenMesh::cross(direction[k], direction[prev]).norm());
+      const Complex step = corner == 0.0 ? Complex(0, -1) : std::conj(corner);
+      for (int quarter = 0; quarter < 4; ++quarter) turning[v].add(step);
     }
   }
 }
@@ -268,19 +274,18 @@ std::vector<Singularity> find_singularities(const Model& model, const CrossField
                                             const std::vector<char>& on_feature) {
   const TriMesh& mesh = model.mesh;
   std::vector<EdgeView> views;
-  std::vector<double> angle_sum;
-  edge_views(mesh, field, on_feature, views, angle_sum);
+  std::vector<TurnSum> turning;  // per free vertex: the jumps about it minus 4 times its angle sum
+  edge_views(mesh, field, on_feature, views, turning);
   std::vector<int> index4(mesh.n_faces(), 0);
   for (auto f : mesh.faces())
     if (!f.deleted()) index4[f.idx()] = face_winding4(field.face_crosses(f));
-  std::vector<TurnSum> jumps(mesh.n_vertices());
   for (auto e : mesh.edges()) {
     if (e.deleted() || is_feature(model, e)) continue;
     const HalfedgeHandle h = mesh.halfedge_handle(e, 0), o = mesh.opposite_halfedge_handle(h);
     const EdgeView& f = views[h.idx()];  // f sees i at f.from, j at f.to
     const EdgeView& g = views[o.idx()];  // g sees j at g.from, i at g.to
-    jumps[mesh.from_vertex_handle(h).idx()].add(f.from * std::conj(g.to));  // counterclockwise about i: from g to f
-    jumps[mesh.to_vertex_handle(h).idx()].add(g.from * std::conj(f.to));
+    turning[mesh.from_vertex_handle(h).idx()].add(f.from * std::conj(g.to));  // counterclockwise about i: from g to f
+    turning[mesh.to_vertex_handle(h).idx()].add(g.from * std::conj(f.to));
     // Along f, the jump at j, along g, the jump at i: a closed loop.
     const Complex loop[4] = {f.from, f.to, g.from, g.to};
     const int turns = loop_winding(loop);
@@ -291,8 +296,8 @@ std::vector<Singularity> find_singularities(const Model& model, const CrossField
     if (!f.deleted() && index4[f.idx()] != 0) singularities.push_back({f, VertexHandle(), index4[f.idx()]});
   for (auto v : mesh.vertices()) {
     if (v.deleted() || on_feature[v.idx()] || mesh.is_isolated(v)) continue;
-    const double defect = 2 * M_PI - angle_sum[v.idx()];
-    const int i4 = static_cast<int>(std::lround((jumps[v.idx()].value() + 4 * defect) / (2 * M_PI)));
+    // (jumps + 4 K) / 2 pi with K = 2 pi - the angle sum.
+    const int i4 = static_cast<int>(std::lround(turning[v.idx()].value() / (2 * M_PI))) + 4;
     if (i4 != 0) singularities.push_back({FaceHandle(), v, i4});
   }
   return singularities;
@@ -544,13 +549,14 @@ CrossField compute_cross_field(const Model& model, const CrossFieldOptions& opti
     // factorization serves them better than as many iterative solves.
     bool solved = false;
     if (options.solver == CrossFieldSolver::multigrid && !system.any_free && n >= options.multigrid_min_unknowns) {
-      const field_multigrid::Hierarchy hierarchy(system.a);
+      const field_multigrid::Hierarchy hierarchy(std::move(system.a));  // its matrix() serves the CG
       if (hierarchy.valid()) {
         const field_multigrid::SolveResult result =
             field_multigrid::conjugate_gradients(hierarchy, system.rhs, z, options.tolerance, options.max_iterations);
         solved = result.converged;
         report.iterations = result.iterations;
       }
+      if (!solved) system.a = hierarchy.matrix();  // back for the direct solve (rare)
       report.solver = CrossFieldSolver::multigrid;
       report.fell_back = !solved;
     }
