@@ -163,64 +163,13 @@ int find_root(std::vector<int>& parent, int x) {
   return x;
 }
 
-// Whether z lies on the closed upper side of the branch cut of arg (the
-// negative real axis, where arg = pi, belongs to it).
-bool upper_side(const Complex& z) { return z.imag() > 0 || (z.imag() == 0 && z.real() < 0); }
-
-// The full turns that the short step from a to b (b = a times a factor whose
-// imaginary part is sign_of_step) gains over the branch cut: +1 counter-
-// clockwise across the negative real axis, -1 clockwise, else 0. Summed over a
-// closed loop, the winding of the loop without any arg; the real parts keep a
-// tiny step across the positive real axis from counting.
-int cut_crossing(const Complex& a, const Complex& b, double sign_of_step) {
-  if (!(a.real() < 0 || b.real() < 0)) return 0;
-  const bool from_upper = upper_side(a), to_upper = upper_side(b);
-  if (from_upper && !to_upper && !std::signbit(sign_of_step)) return 1;
-  if (!from_upper && to_upper && std::signbit(sign_of_step)) return -1;
-  return 0;
-}
-
-// Winding of the closed loop z[0] -> z[1] -> ... -> z[0], each step the short
-// arc, in full turns: the rounded sum of the steps' arg, counted as crossings
-// of the branch cut (no trigonometry) unless a point is zero (arg 0 then).
-template <int count>
-int loop_winding(const Complex (&z)[count]) {
-  bool any_zero = false;
-  for (const Complex& c : z) any_zero |= c == 0.0;
-  if (any_zero) {
-    double turn = 0;
-    for (int k = 0; k < count; ++k) turn += std::arg(z[(k + 1) % count] * std::conj(z[k]));
-    return static_cast<int>(std::lround(turn / (2 * M_PI)));
-  }
-  int turns = 0;
-  for (int k = 0; k < count; ++k) {
-    const Complex& a = z[k];
-    const Complex& b = z[(k + 1) % count];
-    turns += cut_crossing(a, b, (b * std::conj(a)).imag());
-  }
-  return turns;
-}
-
 // Winding of the interpolant along the boundary of face f, in turns of
 // e^{4i psi}: the cross index times 4.
-int face_winding4(const CrossField::FaceCrosses& fc) { return loop_winding(fc.u); }
-
-// A sum of arg(step) kept without trigonometry: the product of the steps
-// and the full turns it gained over the branch cut; arg once at the end.
-struct TurnSum {
-  Complex product = 1;
-  int turns = 0;
-  void add(const Complex& step) {
-    if (step == 0.0) return;  // arg(0) = 0
-    const Complex next = product * step;
-    turns += cut_crossing(product, next, step.imag());
-    product = next;
-  }
-  double value() const {
-    const double arg = product.imag() == 0 && product.real() < 0 ? M_PI : std::arg(product);
-    return arg + 2 * M_PI * turns;
-  }
-};
+int face_winding4(const CrossField::FaceCrosses& fc) {
+  double turn = 0;
+  for (int k = 0; k < 3; ++k) turn += std::arg(fc.u[(k + 1) % 3] * std::conj(fc.u[k]));
+  return static_cast<int>(std::lround(turn / (2 * M_PI)));
+}
 
 // What face(h) sees at the two ends of halfedge h: its corner crosses at
 // from(h) and to(h) measured from the direction of h's edge (the hinge between
@@ -232,12 +181,11 @@ struct EdgeView {
 };
 
 // One pass over the faces: the edge views of every halfedge and, per free
-// vertex, minus four times the sum of its corner angles (each corner angle
-// added as four steps of e^{-i angle}: no acos).
+// vertex, the sum of its corner angles.
 void edge_views(const TriMesh& mesh, const CrossField& field, const std::vector<char>& on_feature,
-                std::vector<EdgeView>& views, std::vector<TurnSum>& turning) {
+                std::vector<EdgeView>& views, std::vector<double>& angle_sum) {
   views.assign(mesh.n_halfedges(), EdgeView());
-  turning.assign(mesh.n_vertices(), TurnSum());
+  angle_sum.assign(mesh.n_vertices(), 0.0);
   for (auto f : mesh.faces()) {
     if (f.deleted()) continue;
     const CrossField::FaceCrosses& fc = field.face_crosses(f);
@@ -252,13 +200,8 @@ void edge_views(const TriMesh& mesh, const CrossField& field, const std::vector<
       const Complex edge = std::conj(power4(direction[k], frame));
       views[halfedge[k].idx()] = {fc.u[k] * edge, fc.u[next] * edge, std::norm(fc.u[k] + fc.u[next])};
       const int v = mesh.from_vertex_handle(halfedge[k]).idx();
-      if (on_feature[v]) continue;
-      // e^{i angle} of the corner between the edge out and the edge in; a
-      // corner with a zero edge counts a right angle, as acos(0) did.
-      const Complex corner(-OpenMesh::dot(direction[k], direction[prev]),
-                           OpenMesh::cross(direction[k], direction[prev]).norm());
-      const Complex step = corner == 0.0 ? Complex(0, -1) : std::conj(corner);
-      for (int quarter = 0; quarter < 4; ++quarter) turning[v].add(step);
+      if (!on_feature[v])
+        angle_sum[v] += std::acos(std::clamp(-OpenMesh::dot(direction[k], direction[prev]), -1.0, 1.0));
     }
   }
 }
@@ -274,21 +217,23 @@ std::vector<Singularity> find_singularities(const Model& model, const CrossField
                                             const std::vector<char>& on_feature) {
   const TriMesh& mesh = model.mesh;
   std::vector<EdgeView> views;
-  std::vector<TurnSum> turning;  // per free vertex: the jumps about it minus 4 times its angle sum
-  edge_views(mesh, field, on_feature, views, turning);
+  std::vector<double> angle_sum;
+  edge_views(mesh, field, on_feature, views, angle_sum);
   std::vector<int> index4(mesh.n_faces(), 0);
   for (auto f : mesh.faces())
     if (!f.deleted()) index4[f.idx()] = face_winding4(field.face_crosses(f));
+  std::vector<double> jumps(mesh.n_vertices(), 0.0);
   for (auto e : mesh.edges()) {
     if (e.deleted() || is_feature(model, e)) continue;
     const HalfedgeHandle h = mesh.halfedge_handle(e, 0), o = mesh.opposite_halfedge_handle(h);
     const EdgeView& f = views[h.idx()];  // f sees i at f.from, j at f.to
     const EdgeView& g = views[o.idx()];  // g sees j at g.from, i at g.to
-    turning[mesh.from_vertex_handle(h).idx()].add(f.from * std::conj(g.to));  // counterclockwise about i: from g to f
-    turning[mesh.to_vertex_handle(h).idx()].add(g.from * std::conj(f.to));
-    // Along f, the jump at j, along g, the jump at i: a closed loop.
-    const Complex loop[4] = {f.from, f.to, g.from, g.to};
-    const int turns = loop_winding(loop);
+    const double jump_i = std::arg(f.from * std::conj(g.to));  // counterclockwise about i: from g to f
+    const double jump_j = std::arg(g.from * std::conj(f.to));
+    jumps[mesh.from_vertex_handle(h).idx()] += jump_i;
+    jumps[mesh.to_vertex_handle(h).idx()] += jump_j;
+    const double along = std::arg(f.to * std::conj(f.from)) + std::arg(g.to * std::conj(g.from));
+    const int turns = static_cast<int>(std::lround((along + jump_i + jump_j) / (2 * M_PI)));
     if (turns != 0) index4[(f.middle <= g.middle ? mesh.face_handle(h) : mesh.face_handle(o)).idx()] -= turns;
   }
   std::vector<Singularity> singularities;
@@ -296,8 +241,8 @@ std::vector<Singularity> find_singularities(const Model& model, const CrossField
     if (!f.deleted() && index4[f.idx()] != 0) singularities.push_back({f, VertexHandle(), index4[f.idx()]});
   for (auto v : mesh.vertices()) {
     if (v.deleted() || on_feature[v.idx()] || mesh.is_isolated(v)) continue;
-    // (jumps + 4 K) / 2 pi with K = 2 pi - the angle sum.
-    const int i4 = static_cast<int>(std::lround(turning[v.idx()].value() / (2 * M_PI))) + 4;
+    const double defect = 2 * M_PI - angle_sum[v.idx()];
+    const int i4 = static_cast<int>(std::lround((jumps[v.idx()] + 4 * defect) / (2 * M_PI)));
     if (i4 != 0) singularities.push_back({FaceHandle(), v, i4});
   }
   return singularities;
