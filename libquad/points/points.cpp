@@ -187,6 +187,7 @@ class Front {
         queue.push_back(accepted);
       }
     }
+    relax();
     return std::move(set_);
   }
 
@@ -477,23 +478,129 @@ class Front {
     return PointEntry(box_tree::box_around({x - Vec3(pad, pad, pad), x + Vec3(pad, pad, pad)}), i);
   }
 
+  // Calls f(j) for every point j indexed on `surface` whose box meets the
+  // axis-aligned cube of half side r about x.
+  template <class F>
+  void for_each_near(int surface, const Vec3& x, double r, F&& f) const {
+    const box_tree::Box box(box_tree::box_point(x - Vec3(r, r, r)), box_tree::box_point(x + Vec3(r, r, r)));
+    trees_.at(surface).query(bgi::intersects(box),
+                             boost::make_function_output_iterator([&](const PointEntry& e) { f(e.second); }));
+  }
+
+  // A point's frame: cross, face normal, and its size.
+  struct Frame {
+    Cross c;
+    Vec3 n;
+    double h = 0;
+    // Whether offset d lies in the open cube of half side r of this frame.
+    bool holds(const Vec3& d, double r) const {
+      return std::fabs(OpenMesh::dot(d, c.first)) < r && std::fabs(OpenMesh::dot(d, c.second)) < r &&
+             std::fabs(OpenMesh::dot(d, n)) < r;
+    }
+  };
+  Frame frame_of(const GeneratedPoint& p) const {
+    return {cross_.cross_at(p.face, p.bary), cross_.face_crosses(p.face).n, size_.size_at(p.face, p.bary)};
+  }
+
   // An existing point of p's surface within alpha h(p) of p in the
   // L-infinity norm of p's frame (cross first, second, face normal).
   bool excluded(const GeneratedPoint& p) const {
-    const Cross c = cross_.cross_at(p.face, p.bary);
-    const Vec3& n = cross_.face_crosses(p.face).n;
-    const double r = options_.alpha * size_.size_at(p.face, p.bary);
-    Vec3 reach;  // the axis-aligned box of the frame's cube of half side r
-    for (int k = 0; k < 3; ++k) reach[k] = r * (std::fabs(c.first[k]) + std::fabs(c.second[k]) + std::fabs(n[k]));
-    const box_tree::Box box(box_tree::box_point(p.position - reach), box_tree::box_point(p.position + reach));
+    const Frame frame = frame_of(p);
+    const double r = options_.alpha * frame.h;
+    // The frame's cube of half side r lies within r sqrt(3) of p on every axis.
     bool inside = false;
-    auto in_cube = [&](const PointEntry& e) {
-      const Vec3 d = set_.points[e.second].position - p.position;
-      return std::fabs(OpenMesh::dot(d, c.first)) < r && std::fabs(OpenMesh::dot(d, c.second)) < r &&
-             std::fabs(OpenMesh::dot(d, n)) < r;
-    };
-    trees_.at(p.surface).query(bgi::intersects(box) && bgi::satisfies(in_cube),
-                               boost::make_function_output_iterator([&](const PointEntry&) { inside = true; }));
+    for_each_near(p.surface, p.position, std::sqrt(3.0) * r, [&](int j) {
+      inside = inside || frame.holds(set_.points[j].position - p.position, r);
+    });
+    return inside;
+  }
+
+  // --- the relaxation (PointOptions::relax_iterations) ---
+
+  // Neighbours up to this far (in h, per frame axis) count in the lattice
+  // residual: their offsets round to -1, 0 or 1 per axis.
+  static constexpr double kLatticeReach = 1.5;
+  // A move is half the mean residual, at most this much of h; smaller than
+  // kMinMove of h it is not made.
+  static constexpr double kMaxMove = 0.25, kMinMove = 0.02;
+
+  void relax() {
+    for (int sweep = 0; sweep < options_.relax_iterations; ++sweep) {
+      reindex();
+      for (int i = set_.num_curve_points; i < static_cast<int>(set_.points.size()); ++i) relax_point(i);
+    }
+  }
+
+  // The trees again at the points' current positions.
+  void reindex() {
+    for (PointTree& tree : trees_) tree.clear();
+    for (int i = 0; i < set_.num_curve_points; ++i) index_curve_point(i);
+    for (int i = set_.num_curve_points; i < static_cast<int>(set_.points.size()); ++i)
+      trees_.at(set_.points[i].surface).insert(entry(i));
+  }
+
+  // Moves surface point i towards the position where its neighbours sit at
+  // lattice offsets of h in its frame.
+  void relax_point(int i) {
+    const GeneratedPoint& p = set_.points[i];
+    const Frame frame = frame_of(p);
+    const double h = frame.h;
+    // Neighbours moved in this sweep are indexed where they were: up to
+    // kMaxMove of their h (about this h) away.
+    const double stale = 2 * kMaxMove * h;
+    Vec3 residual(0, 0, 0);
+    double weight = 0;
+    for_each_near(p.surface, p.position, std::sqrt(3.0) * kLatticeReach * h + stale, [&](int j) {
+      if (j == i) return;
+      const Vec3 d = set_.points[j].position - p.position;
+      const double a = OpenMesh::dot(d, frame.c.first) / h, b = OpenMesh::dot(d, frame.c.second) / h;
+      if (!(std::fabs(OpenMesh::dot(d, frame.n)) < h) || !(std::max(std::fabs(a), std::fabs(b)) < kLatticeReach))
+        return;
+      double ia = std::clamp(std::round(a), -1.0, 1.0), ib = std::clamp(std::round(b), -1.0, 1.0);
+      // A squeezed neighbour belongs on the nearer axis.
+      if (ia == 0 && ib == 0) {
+        if (std::fabs(a) >= std::fabs(b)) ia = a < 0 ? -1 : 1;
+        else ib = b < 0 ? -1 : 1;
+      }
+      const double w = ia != 0 && ib != 0 ? 0.5 : 1;  // diagonal neighbours count half
+      residual += w * ((a - ia) * frame.c.first + (b - ib) * frame.c.second);
+      weight += w;
+    });
+    if (!(weight > 0)) return;
+    Vec3 move = (0.5 * h / weight) * residual;
+    double length = move.norm();
+    if (!(length > kMinMove * h)) return;
+    if (length > kMaxMove * h) move *= kMaxMove * h / length, length = kMaxMove * h;
+    const WalkResult w = walk(t0_, p.face, p.position, move / length, length, options_.max_walk_triangles);
+    if (w.status != WalkStatus::found) return void(++report_.relax_refused);
+    GeneratedPoint moved = p;
+    moved.face = w.face;
+    moved.bary = w.bary;
+    moved.position = point_on_face(mesh_, w.face, w.bary);
+    if (excluded_after_move(moved, i, stale)) return void(++report_.relax_refused);
+    set_.points[i] = moved;
+    ++report_.relax_moves;
+  }
+
+  // Whether moved point p (index i) lies in the exclusion cube of another
+  // point of its surface, in its own frame or, for a surface point, in that
+  // point's frame: the front's exclusion then holds whichever came first.
+  bool excluded_after_move(const GeneratedPoint& p, int i, double stale) const {
+    const Frame frame = frame_of(p);
+    const double r = options_.alpha * frame.h;
+    bool inside = false;
+    // Another point's cube (size within a factor of this one's) reaches up to
+    // sqrt(3) times its half side.
+    for_each_near(p.surface, p.position, 2 * std::sqrt(3.0) * r + stale, [&](int j) {
+      if (inside || j == i) return;
+      const GeneratedPoint& q = set_.points[j];
+      const Vec3 d = q.position - p.position;
+      if (frame.holds(d, r)) inside = true;
+      else if (q.kind == PointKind::surface) {
+        const Frame other = frame_of(q);
+        inside = other.holds(d, options_.alpha * other.h);
+      }
+    });
     return inside;
   }
 
@@ -537,6 +644,7 @@ PointSet generate_points(const Model& t0, const CrossField& cross, const SizeFie
                          PointReport* report) {
   if (!(options.alpha > 0) || !(options.alpha <= 2))
     throw InputError("points: alpha must be in (0, 2], not " + std::to_string(options.alpha));
+  if (options.relax_iterations < 0) throw InputError("points: relax_iterations must not be negative");
   if (options.max_walk_triangles < 1) throw InputError("points: max_walk_triangles must be at least 1");
   if (options.max_points < 0) throw InputError("points: max_points must not be negative");
   if (t0.mesh.n_faces() == 0) throw InputError("points: the model has no faces");

@@ -58,6 +58,16 @@ struct PointOptions {
   // (docs/algorithms/points.md): 0.7% of the points closer than 0.75 h to
   // their nearest neighbour (4% at 0.7), 87% of the ideal density.
   double alpha = 0.75;
+  // Sweeps of a relaxation of the surface points in their cross frame after
+  // the front: each point moves towards where its neighbours would sit at
+  // lattice offsets of h (axis and diagonal) in its frame, by half the mean
+  // residual, at most a quarter of h, on T0 (a walk), within its surface, and
+  // only where it stays outside every other point's exclusion cube in both
+  // points' frames. 0: the points as the front placed them. 4 measured
+  // best on the dev models (docs/algorithms/points.md): triangles with an
+  // angle within 90 +- 15 degrees in T1 up 2-7 points on the organic ones,
+  // about nothing gained beyond.
+  int relax_iterations = 4;
   // Triangles one walk may visit before the candidate is given up.
   int max_walk_triangles = 10000;
   // Accepted surface points at most: 0 derives a bound from the area and the
@@ -77,6 +87,8 @@ struct PointReport {
   int rejected_left_surface = 0;    // the walk reached a curve or a boundary first
   int rejected_walk = 0;            // degenerate geometry or too many triangles
   long long walk_triangles = 0;     // triangles visited by all walks
+  int relax_moves = 0;              // moves of the relaxation made
+  int relax_refused = 0;            // moves refused: off the surface or into an exclusion cube
   double mean_walk_triangles() const { return candidates > 0 ? double(walk_triangles) / candidates : 0.0; }
 };
 

@@ -39,6 +39,7 @@ void check_square_grid(int cells, double h, int per_side) {
   CHECK(report.curve_points == 4 * (per_side - 1));
   CHECK(report.surface_points == (per_side - 1) * (per_side - 1));
   CHECK(set.num_curve_points == 4 * per_side);
+  CHECK(report.relax_moves == 0);  // every point already at lattice offsets from its neighbours
   CHECK(set.points.size() == static_cast<std::size_t>((per_side + 1) * (per_side + 1)));
   int complete = 0, interior = 0, grid_edges = 0, same_label = 0;
   for (const GeneratedPoint& p : set.points) {
@@ -135,6 +136,72 @@ TEST_CASE("curved and non-manifold shapes: on T0, even curves, corners, exclusio
   }
 }
 
+namespace {
+
+// Surface points with a point at h +- 20% along each of the 4 directions of
+// their cross (within 20% of h sideways too).
+int lattice_points(const Model& model, const CrossField& cross, const SizeField& size, const PointSet& set) {
+  int complete = 0;
+  for (const GeneratedPoint& p : set.points) {
+    if (p.kind != PointKind::surface) continue;
+    const Cross c = cross.cross_at(p.face, p.bary);
+    const double h = size.size_at(p.face, p.bary);
+    int found = 0;
+    for (const Vec3& d : {c.first, c.second, -c.first, -c.second}) {
+      const Vec3 side = OpenMesh::cross(model.mesh.calc_face_normal(p.face), d);
+      for (const GeneratedPoint& q : set.points) {
+        const Vec3 x = q.position - p.position;
+        if (std::fabs(OpenMesh::dot(x, d) - h) < 0.2 * h && std::fabs(OpenMesh::dot(x, side)) < 0.2 * h) {
+          ++found;
+          break;
+        }
+      }
+    }
+    complete += found == 4 ? 1 : 0;
+  }
+  return complete;
+}
+
+}  // namespace
+
+TEST_CASE("relaxation: more points at lattice offsets where fronts meet, exclusion kept", "[points]") {
+  const Case cases[] = {
+      {"sphere", shapes::sphere(1, 8), 0.15},
+      {"torus", shapes::torus(2, 0.7, 32, 12), 0.2},
+      {"disk", shapes::disk(8), 0.1},
+  };
+  for (const Case& c : cases) {
+    INFO(c.name);
+    const Model model = classified(c.soup);
+    const CrossField cross = compute_cross_field(model);
+    SizeOptions size_options;
+    size_options.size = c.h;
+    const SizeField size = compute_size_field(model, size_options);
+    PointOptions front_only;
+    front_only.relax_iterations = 0;
+    PointReport before_report, after_report;
+    const PointSet before = generate_points(model, cross, size, front_only, &before_report);
+    const PointSet after = generate_points(model, cross, size, {}, &after_report);
+    CHECK(before_report.relax_moves == 0);
+    CHECK(after_report.relax_moves > 0);
+    REQUIRE(after.points.size() == before.points.size());
+    // Only surface points move; labels and parents stay.
+    int changed = 0;
+    for (std::size_t i = 0; i < after.points.size(); ++i) {
+      const GeneratedPoint &a = before.points[i], &b = after.points[i];
+      CHECK(a.label == b.label);
+      CHECK(a.parent == b.parent);
+      if (a.kind != PointKind::surface) CHECK(a.position == b.position);
+      changed += a.position == b.position ? 0 : 1;
+    }
+    CHECK(changed > 0);
+    CHECK(lattice_points(model, cross, size, after) > lattice_points(model, cross, size, before));
+    test::check_on_t0(model, after, 1e-12 * test::diagonal(model));
+    test::check_curves_and_corners(model, after);
+    CHECK(test::check_exclusion(model, cross, size, after, PointOptions().alpha) > 0);
+  }
+}
+
 TEST_CASE("two_boxes: the shared square's curves are sampled once for all three sheets", "[points]") {
   const Model model = classified(shapes::two_boxes(4));
   const CrossField cross = compute_cross_field(model);
@@ -179,6 +246,9 @@ TEST_CASE("point records: malformed lines are input errors", "[points]") {
   PointOptions wrong;
   wrong.alpha = 0;
   CHECK_THROWS_AS(generate_points(model, cross, uniform(model, 0.25), wrong), InputError);
+  PointOptions negative;
+  negative.relax_iterations = -1;
+  CHECK_THROWS_AS(generate_points(model, cross, uniform(model, 0.25), negative), InputError);
 }
 
 TEST_CASE("cross_at takes barycentric coordinates in circulator order", "[points]") {
