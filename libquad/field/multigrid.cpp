@@ -11,6 +11,13 @@ constexpr int kNone = -1;
 // |c| without hypot's care for overflow, which the entries here do not need.
 double magnitude(const Complex& c) { return std::sqrt(std::norm(c)); }
 
+// a * b by the textbook formula: std::complex's operator* also checks for a
+// NaN result and recovers infinities (C99 Annex G) in a library call, a
+// branch per product in the inner loops; the entries here are finite.
+Complex times(const Complex& a, const Complex& b) {
+  return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
+}
+
 // Row-by-row sparse product a * b with a marker of each row's columns
 // (Gustavson), in two passes: the pattern's size, then the entries straight
 // into the result's storage. A row's columns come in the order they are met.
@@ -35,7 +42,7 @@ Matrix multiply(const Matrix& a, const Matrix& b) {
     for (Matrix::InnerIterator ik(a, i); ik; ++ik)
       for (Matrix::InnerIterator kj(b, ik.col()); kj; ++kj) {
         const int j = static_cast<int>(kj.col());
-        const Complex product = ik.value() * kj.value();
+        const Complex product = times(ik.value(), kj.value());
         if (marker[j] >= start) {  // kNone and positions of earlier rows are below start
           value[marker[j]] += product;
           continue;
@@ -181,7 +188,7 @@ Matrix smoothed_prolongator(const Matrix& a, const Eigen::VectorXd& inverse_diag
     const double scale = omega * inverse_diagonal[i];
     for (Matrix::InnerIterator it(a, i); it; ++it) {
       const int k = static_cast<int>(it.col()), c = aggregation.aggregate[k];
-      const Complex term = -scale * it.value() * tentative[k];
+      const Complex term = -scale * times(it.value(), tentative[k]);
       if (marker[c] >= start) {
         value[marker[c]] += term;
         continue;
@@ -203,6 +210,18 @@ Eigen::VectorXd inverse_diagonal_of(const Matrix& a) {
   return inverse;
 }
 
+// y += sign a x, row by row with times() (Eigen's product uses operator*).
+void multiply_add(const Matrix& a, const Vector& x, double sign, Vector& y) {
+  const int* outer = a.outerIndexPtr();
+  const int* inner = a.innerIndexPtr();
+  const Complex* value = a.valuePtr();
+  for (int i = 0; i < a.rows(); ++i) {
+    Complex sum = 0;
+    for (int k = outer[i]; k < outer[i + 1]; ++k) sum += times(value[k], x[inner[k]]);
+    y[i] += sign * sum;
+  }
+}
+
 // One Gauss-Seidel sweep on a x = b, rows in increasing or decreasing order.
 void gauss_seidel(const Matrix& a, const Eigen::VectorXd& inverse_diagonal, const Vector& b, Vector& x,
                   bool backward) {
@@ -214,7 +233,7 @@ void gauss_seidel(const Matrix& a, const Eigen::VectorXd& inverse_diagonal, cons
     const int i = backward ? n - 1 - step : step;
     Complex sum = b[i];
     for (int k = outer[i]; k < outer[i + 1]; ++k)
-      if (inner[k] != i) sum -= value[k] * x[inner[k]];
+      if (inner[k] != i) sum -= times(value[k], x[inner[k]]);
     x[i] = sum * inverse_diagonal[i];
   }
 }
@@ -255,11 +274,12 @@ void Hierarchy::cycle(std::size_t level, const Vector& b, Vector& x) const {
   const Level& coarse = levels_[level + 1];
   x.setZero(b.size());
   gauss_seidel(l.a, l.inverse_diagonal, b, x, false);
-  l.residual.noalias() = l.a * x;
-  l.residual = b - l.residual;
-  coarse.b.noalias() = l.restrictor * l.residual;
+  l.residual = b;
+  multiply_add(l.a, x, -1, l.residual);
+  coarse.b.setZero(l.restrictor.rows());
+  multiply_add(l.restrictor, l.residual, 1, coarse.b);
   cycle(level + 1, coarse.b, coarse.x);
-  x.noalias() += l.prolongator * coarse.x;
+  multiply_add(l.prolongator, coarse.x, 1, x);
   gauss_seidel(l.a, l.inverse_diagonal, b, x, true);
 }
 
@@ -275,7 +295,8 @@ SolveResult conjugate_gradients(const Hierarchy& hierarchy, const Vector& b, Vec
     result.converged = true;
     return result;
   }
-  Vector r = b - a * x;
+  Vector r = b;
+  multiply_add(a, x, -1, r);
   result.relative_residual = r.norm() / b_norm;
   if (result.relative_residual <= tolerance) return result.converged = true, result;
   Vector z, q;
@@ -283,7 +304,8 @@ SolveResult conjugate_gradients(const Hierarchy& hierarchy, const Vector& b, Vec
   Vector p = z;
   double rz = r.dot(z).real();  // Eigen's dot conjugates its first argument
   for (int iteration = 1; iteration <= max_iterations; ++iteration) {
-    q = a * p;
+    q.setZero(p.size());
+    multiply_add(a, p, 1, q);
     const double curvature = p.dot(q).real();
     if (!(curvature > 0) || !std::isfinite(rz)) return result;  // not positive definite after all
     const double alpha = rz / curvature;
