@@ -19,6 +19,7 @@ using Complex = std::complex<double>;
 using field_geometry::Geometry;
 using field_geometry::is_feature;
 using field_geometry::unit_or;
+using field_multigrid::times;
 
 // Cotangent weights are clamped into this range: positive, so that the energy
 // stays convex and every edge couples its vertices, even on bad meshes.
@@ -57,8 +58,8 @@ Complex power4(const Vec3& d, const Frame& frame) {
   const double l = std::sqrt(std::norm(w));
   if (!(l > 0)) return 0;
   w /= l;
-  w *= w;
-  return w * w;
+  w = times(w, w);
+  return times(w, w);
 }
 
 // The square root with nonnegative real part of a unit complex number, by the
@@ -167,7 +168,7 @@ int find_root(std::vector<int>& parent, int x) {
 // e^{4i psi}: the cross index times 4.
 int face_winding4(const CrossField::FaceCrosses& fc) {
   double turn = 0;
-  for (int k = 0; k < 3; ++k) turn += std::arg(fc.u[(k + 1) % 3] * std::conj(fc.u[k]));
+  for (int k = 0; k < 3; ++k) turn += std::arg(times(fc.u[(k + 1) % 3], std::conj(fc.u[k])));
   return static_cast<int>(std::lround(turn / (2 * M_PI)));
 }
 
@@ -198,7 +199,7 @@ void edge_views(const TriMesh& mesh, const CrossField& field, const std::vector<
     for (int k = 0; k < 3; ++k) {
       const int next = (k + 1) % 3, prev = (k + 2) % 3;
       const Complex edge = std::conj(power4(direction[k], frame));
-      views[halfedge[k].idx()] = {fc.u[k] * edge, fc.u[next] * edge, std::norm(fc.u[k] + fc.u[next])};
+      views[halfedge[k].idx()] = {times(fc.u[k], edge), times(fc.u[next], edge), std::norm(fc.u[k] + fc.u[next])};
       const int v = mesh.from_vertex_handle(halfedge[k]).idx();
       if (!on_feature[v])
         angle_sum[v] += std::acos(std::clamp(-OpenMesh::dot(direction[k], direction[prev]), -1.0, 1.0));
@@ -228,11 +229,11 @@ std::vector<Singularity> find_singularities(const Model& model, const CrossField
     const HalfedgeHandle h = mesh.halfedge_handle(e, 0), o = mesh.opposite_halfedge_handle(h);
     const EdgeView& f = views[h.idx()];  // f sees i at f.from, j at f.to
     const EdgeView& g = views[o.idx()];  // g sees j at g.from, i at g.to
-    const double jump_i = std::arg(f.from * std::conj(g.to));  // counterclockwise about i: from g to f
-    const double jump_j = std::arg(g.from * std::conj(f.to));
+    const double jump_i = std::arg(times(f.from, std::conj(g.to)));  // counterclockwise about i: from g to f
+    const double jump_j = std::arg(times(g.from, std::conj(f.to)));
     jumps[mesh.from_vertex_handle(h).idx()] += jump_i;
     jumps[mesh.to_vertex_handle(h).idx()] += jump_j;
-    const double along = std::arg(f.to * std::conj(f.from)) + std::arg(g.to * std::conj(g.from));
+    const double along = std::arg(times(f.to, std::conj(f.from))) + std::arg(times(g.to, std::conj(g.from)));
     const int turns = static_cast<int>(std::lround((along + jump_i + jump_j) / (2 * M_PI)));
     if (turns != 0) index4[(f.middle <= g.middle ? mesh.face_handle(h) : mesh.face_handle(o)).idx()] -= turns;
   }
@@ -442,7 +443,7 @@ CrossField compute_cross_field(const Model& model, const CrossFieldOptions& opti
     const double w = edge_weight(mesh, e);
     if (i >= 0 && j >= 0) {
       // w |q_j z_j - q_i z_i|^2: z_j ~ r z_i with r = q_i conj(q_j).
-      const Complex r = carried(i) * std::conj(carried(j));
+      const Complex r = times(carried(i), std::conj(carried(j)));
       diagonal[i] += w, diagonal[j] += w;
       coupling[e.idx()] = -w * std::conj(r);
       couples[e.idx()] = 1;
@@ -456,7 +457,7 @@ CrossField compute_cross_field(const Model& model, const CrossFieldOptions& opti
     const Complex c = sector_cross(model, first_feature(model, from_fixed, true),
                                    first_feature(model, from_fixed, false), edge_frame);
     diagonal[u] += w;
-    rhs[u] += w * std::conj(carried(u)) * c;
+    rhs[u] += w * times(std::conj(carried(u)), c);
     constrained[u] = 1;
   }
 

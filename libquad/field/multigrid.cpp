@@ -11,13 +11,6 @@ constexpr int kNone = -1;
 // |c| without hypot's care for overflow, which the entries here do not need.
 double magnitude(const Complex& c) { return std::sqrt(std::norm(c)); }
 
-// a * b by the textbook formula: std::complex's operator* also checks for a
-// NaN result and recovers infinities (C99 Annex G) in a library call, a
-// branch per product in the inner loops; the entries here are finite.
-Complex times(const Complex& a, const Complex& b) {
-  return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
-}
-
 // Row-by-row sparse product a * b with a marker of each row's columns
 // (Gustavson), in two passes: the pattern's size, then the entries straight
 // into the result's storage. A row's columns come in the order they are met.

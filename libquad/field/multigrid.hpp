@@ -18,6 +18,13 @@ using Complex = std::complex<double>;
 using Matrix = Eigen::SparseMatrix<Complex, Eigen::RowMajor>;
 using Vector = Eigen::VectorXcd;
 
+// a * b by the textbook formula: std::complex's operator* also checks for a
+// NaN result and recovers infinities (C99 Annex G) in a library call, a
+// branch per product in the inner loops; the numbers here are finite.
+inline Complex times(const Complex& a, const Complex& b) {
+  return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
+}
+
 struct HierarchyOptions {
   // Off-diagonal a_ij is a strong connection when |a_ij| >= strength *
   // sqrt(a_ii a_jj); only strong connections join aggregates.
