@@ -373,14 +373,18 @@ class Front {
       }
   }
 
-  void index_curve_point(int i) {
-    const GeneratedPoint& p = set_.points[i];
+  // The surfaces around curve or corner point i.
+  std::vector<int> surfaces_of_curve_point(int i) const {
     std::vector<int> surfaces;
-    for_each_face_of_curve_point(p, [&](FaceHandle f, const Vec3&) {
+    for_each_face_of_curve_point(set_.points[i], [&](FaceHandle f, const Vec3&) {
       const int s = t0_.surface(f);
       if (std::find(surfaces.begin(), surfaces.end(), s) == surfaces.end()) surfaces.push_back(s);
     });
-    for (int s : surfaces) trees_.at(s).insert(entry(i));
+    return surfaces;
+  }
+
+  void index_curve_point(int i) {
+    for (int s : surfaces_of_curve_point(i)) trees_.at(s).insert(entry(i));
   }
 
   void spawns_of(int i, std::vector<Spawn>& spawns) const {
@@ -525,37 +529,52 @@ class Front {
   static constexpr double kMaxMove = 0.25, kMinMove = 0.02;
 
   void relax() {
+    if (options_.relax_iterations == 0) return;
+    frames_.resize(set_.points.size());
+    for (int i = set_.num_curve_points; i < static_cast<int>(set_.points.size()); ++i)
+      frames_[i] = frame_of(set_.points[i]);
+    std::vector<int> near;
     for (int sweep = 0; sweep < options_.relax_iterations; ++sweep) {
       reindex();
-      for (int i = set_.num_curve_points; i < static_cast<int>(set_.points.size()); ++i) relax_point(i);
+      for (int i = set_.num_curve_points; i < static_cast<int>(set_.points.size()); ++i) relax_point(i, near);
     }
   }
 
-  // The trees again at the points' current positions.
+  // The trees again, bulk-loaded, at the points' current positions.
   void reindex() {
-    for (PointTree& tree : trees_) tree.clear();
-    for (int i = 0; i < set_.num_curve_points; ++i) index_curve_point(i);
+    std::vector<std::vector<PointEntry>> entries(trees_.size());
+    for (int i = 0; i < set_.num_curve_points; ++i)
+      for (int s : surfaces_of_curve_point(i)) entries.at(s).push_back(entry(i));
     for (int i = set_.num_curve_points; i < static_cast<int>(set_.points.size()); ++i)
-      trees_.at(set_.points[i].surface).insert(entry(i));
+      entries.at(set_.points[i].surface).push_back(entry(i));
+    for (std::size_t s = 0; s < trees_.size(); ++s) trees_[s] = PointTree(entries[s].begin(), entries[s].end());
   }
 
   // Moves surface point i towards the position where its neighbours sit at
-  // lattice offsets of h in its frame.
-  void relax_point(int i) {
+  // lattice offsets of h in its frame; `near` is scratch space.
+  void relax_point(int i, std::vector<int>& near) {
     const GeneratedPoint& p = set_.points[i];
-    const Frame frame = frame_of(p);
+    const Frame& frame = frames_[i];
     const double h = frame.h;
-    // Neighbours moved in this sweep are indexed where they were: up to
-    // kMaxMove of their h (about this h) away.
+    // One query for the residual and the exclusion test after the move: the
+    // lattice neighbours lie within sqrt(1.5^2 + 1.5^2 + 1) h < 2.4 h; the
+    // points whose cube (up to twice this size, sqrt(3) alpha h_j) may hold
+    // the moved point, within 2 sqrt(3) alpha h + kMaxMove h. Neighbours moved
+    // in this sweep are indexed where they were: up to kMaxMove of their h
+    // (about this h) away.
     const double stale = 2 * kMaxMove * h;
+    const double reach = std::max(2.4 * h, (2 * std::sqrt(3.0) * options_.alpha + kMaxMove) * h) + stale;
+    near.clear();
+    for_each_near(p.surface, p.position, reach, [&](int j) {
+      if (j != i) near.push_back(j);
+    });
     Vec3 residual(0, 0, 0);
     double weight = 0;
-    for_each_near(p.surface, p.position, std::sqrt(3.0) * kLatticeReach * h + stale, [&](int j) {
-      if (j == i) return;
+    for (int j : near) {
       const Vec3 d = set_.points[j].position - p.position;
       const double a = OpenMesh::dot(d, frame.c.first) / h, b = OpenMesh::dot(d, frame.c.second) / h;
       if (!(std::fabs(OpenMesh::dot(d, frame.n)) < h) || !(std::max(std::fabs(a), std::fabs(b)) < kLatticeReach))
-        return;
+        continue;
       double ia = std::clamp(std::round(a), -1.0, 1.0), ib = std::clamp(std::round(b), -1.0, 1.0);
       // A squeezed neighbour belongs on the nearer axis.
       if (ia == 0 && ib == 0) {
@@ -565,7 +584,7 @@ class Front {
       const double w = ia != 0 && ib != 0 ? 0.5 : 1;  // diagonal neighbours count half
       residual += w * ((a - ia) * frame.c.first + (b - ib) * frame.c.second);
       weight += w;
-    });
+    }
     if (!(weight > 0)) return;
     Vec3 move = (0.5 * h / weight) * residual;
     double length = move.norm();
@@ -577,31 +596,25 @@ class Front {
     moved.face = w.face;
     moved.bary = w.bary;
     moved.position = point_on_face(mesh_, w.face, w.bary);
-    if (excluded_after_move(moved, i, stale)) return void(++report_.relax_refused);
+    const Frame moved_frame = frame_of(moved);
+    if (excluded_after_move(moved, moved_frame, near)) return void(++report_.relax_refused);
     set_.points[i] = moved;
+    frames_[i] = moved_frame;
     ++report_.relax_moves;
   }
 
-  // Whether moved point p (index i) lies in the exclusion cube of another
-  // point of its surface, in its own frame or, for a surface point, in that
-  // point's frame: the front's exclusion then holds whichever came first.
-  bool excluded_after_move(const GeneratedPoint& p, int i, double stale) const {
-    const Frame frame = frame_of(p);
+  // Whether moved point p lies in the exclusion cube of one of the points
+  // `near` it, in its own frame or, for a surface point, in that point's
+  // frame: the front's exclusion then holds whichever came first.
+  bool excluded_after_move(const GeneratedPoint& p, const Frame& frame, const std::vector<int>& near) const {
     const double r = options_.alpha * frame.h;
-    bool inside = false;
-    // Another point's cube (size within a factor of this one's) reaches up to
-    // sqrt(3) times its half side.
-    for_each_near(p.surface, p.position, 2 * std::sqrt(3.0) * r + stale, [&](int j) {
-      if (inside || j == i) return;
+    for (int j : near) {
       const GeneratedPoint& q = set_.points[j];
       const Vec3 d = q.position - p.position;
-      if (frame.holds(d, r)) inside = true;
-      else if (q.kind == PointKind::surface) {
-        const Frame other = frame_of(q);
-        inside = other.holds(d, options_.alpha * other.h);
-      }
-    });
-    return inside;
+      if (frame.holds(d, r)) return true;
+      if (q.kind == PointKind::surface && frames_[j].holds(d, options_.alpha * frames_[j].h)) return true;
+    }
+    return false;
   }
 
   // Four times the points the exclusion squares can pack on the area.
@@ -628,6 +641,7 @@ class Front {
   std::vector<int> corner_index_;  // per model vertex: its corner point or -1
   std::vector<int> seeds_;         // curve points in curve order (corners once)
   std::vector<char> seeded_;       // per point: in seeds_
+  std::vector<Frame> frames_;      // per surface point during the relaxation: its frame where it is now
   PointSet set_;
 };
 
