@@ -63,11 +63,12 @@ struct PointOptions {
   // lattice offsets of h (axis and diagonal) in its frame, by half the mean
   // residual, at most a quarter of h, on T0 (a walk), within its surface, and
   // only where it stays outside every other point's exclusion cube in both
-  // points' frames. 0: the points as the front placed them. 4 measured
-  // best on the dev models (docs/algorithms/points.md): triangles with an
-  // angle within 90 +- 15 degrees in T1 up 2-7 points on the organic ones,
-  // about nothing gained beyond.
-  int relax_iterations = 4;
+  // points' frames. 0 (the default): the points as the front placed them.
+  // 4 sweeps (docs/algorithms/points.md) raise T1's right-angled share by
+  // 2-8 points where fronts meet, but leave the final quads' sj_mean as it
+  // is, with more irregular vertices, and make the stage 3-4 times slower:
+  // not the default.
+  int relax_iterations = 0;
   // Triangles one walk may visit before the candidate is given up.
   int max_walk_triangles = 10000;
   // Accepted surface points at most: 0 derives a bound from the area and the

@@ -67,6 +67,13 @@ TEST_CASE("points on the dev models", "[points][dev]") {
     int moved = 0;
     for (std::size_t i = 0; i < set.points.size(); ++i) moved += back.points[i].position == set.points[i].position ? 0 : 1;
     CHECK(moved == 0);
+    // The relaxed points (PointOptions::relax_iterations): on T0, exclusion kept.
+    PointOptions relaxed;
+    relaxed.relax_iterations = 4;
+    const PointSet relaxed_set = generate_points(model, cross, size, relaxed);
+    CHECK(relaxed_set.points.size() == set.points.size());
+    test::check_on_t0(model, relaxed_set, 1e-9 * test::diagonal(model));
+    test::check_exclusion(model, cross, size, relaxed_set, PointOptions().alpha);
   }
   WARN(models.size() << " dev models: " << points << " points in " << seconds << " s (" << points / seconds
                      << " points/s wall clock), " << double(walk_triangles) / candidates << " triangles per walk");

@@ -34,7 +34,9 @@ void check_square_grid(int cells, double h, int per_side) {
   const CrossField cross = compute_cross_field(model);
   const SizeField size = uniform(model, h);
   PointReport report;
-  const PointSet set = generate_points(model, cross, size, {}, &report);
+  PointOptions relaxed;  // the relaxation must leave a perfect grid as it is
+  relaxed.relax_iterations = 4;
+  const PointSet set = generate_points(model, cross, size, relaxed, &report);
   CHECK(report.corner_points == 4);
   CHECK(report.curve_points == 4 * (per_side - 1));
   CHECK(report.surface_points == (per_side - 1) * (per_side - 1));
@@ -177,11 +179,11 @@ TEST_CASE("relaxation: more points at lattice offsets where fronts meet, exclusi
     SizeOptions size_options;
     size_options.size = c.h;
     const SizeField size = compute_size_field(model, size_options);
-    PointOptions front_only;
-    front_only.relax_iterations = 0;
+    PointOptions relaxed;
+    relaxed.relax_iterations = 4;
     PointReport before_report, after_report;
-    const PointSet before = generate_points(model, cross, size, front_only, &before_report);
-    const PointSet after = generate_points(model, cross, size, {}, &after_report);
+    const PointSet before = generate_points(model, cross, size, {}, &before_report);
+    const PointSet after = generate_points(model, cross, size, relaxed, &after_report);
     CHECK(before_report.relax_moves == 0);
     CHECK(after_report.relax_moves > 0);
     REQUIRE(after.points.size() == before.points.size());
