@@ -483,10 +483,10 @@ class Front {
   }
 
   // Calls f(j) for every point j indexed on `surface` whose box meets the
-  // axis-aligned cube of half side r about x.
+  // axis-aligned box of half sides `reach` about x.
   template <class F>
-  void for_each_near(int surface, const Vec3& x, double r, F&& f) const {
-    const box_tree::Box box(box_tree::box_point(x - Vec3(r, r, r)), box_tree::box_point(x + Vec3(r, r, r)));
+  void for_each_near(int surface, const Vec3& x, const Vec3& reach, F&& f) const {
+    const box_tree::Box box(box_tree::box_point(x - reach), box_tree::box_point(x + reach));
     trees_.at(surface).query(bgi::intersects(box),
                              boost::make_function_output_iterator([&](const PointEntry& e) { f(e.second); }));
   }
@@ -511,9 +511,11 @@ class Front {
   bool excluded(const GeneratedPoint& p) const {
     const Frame frame = frame_of(p);
     const double r = options_.alpha * frame.h;
-    // The frame's cube of half side r lies within r sqrt(3) of p on every axis.
+    Vec3 reach;  // the axis-aligned box of the frame's cube of half side r
+    for (int k = 0; k < 3; ++k)
+      reach[k] = r * (std::fabs(frame.c.first[k]) + std::fabs(frame.c.second[k]) + std::fabs(frame.n[k]));
     bool inside = false;
-    for_each_near(p.surface, p.position, std::sqrt(3.0) * r, [&](int j) {
+    for_each_near(p.surface, p.position, reach, [&](int j) {
       inside = inside || frame.holds(set_.points[j].position - p.position, r);
     });
     return inside;
@@ -565,7 +567,7 @@ class Front {
     const double stale = 2 * kMaxMove * h;
     const double reach = std::max(2.4 * h, (2 * std::sqrt(3.0) * options_.alpha + kMaxMove) * h) + stale;
     near.clear();
-    for_each_near(p.surface, p.position, reach, [&](int j) {
+    for_each_near(p.surface, p.position, Vec3(reach, reach, reach), [&](int j) {
       if (j != i) near.push_back(j);
     });
     Vec3 residual(0, 0, 0);
