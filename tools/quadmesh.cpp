@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
     std::vector<lq::cli::Flag> flags = lq::cli::common_and_size_field_flags();
     flags.push_back({"--method", "M", "frontal (default: field, points, remesh, pair) or direct (pair T0 refined uniformly)"});
     flags.push_back({"--alpha", "A", "exclusion square of a point: A times h (default 0.75)"});
+    flags.push_back({"--relax", "N", "relaxation sweeps of the surface points in their cross frame (default 0)"});
     flags.push_back({"--seed", "S", "seed of the random labels (default 1)"});
     flags.push_back({"--iterations", "N", "smoothing passes (default 1)"});
     lq::cli::CommandLine cmd("quadmesh", "IN -o OUT [options]", flags);
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
     options.method = method == "direct" ? lq::Method::direct : lq::Method::frontal;
     options.classify = lq::cli::classify_options(cmd);
     options.points.alpha = cmd.number("--alpha", options.points.alpha);
+    options.points.relax_iterations = cmd.integer("--relax", options.points.relax_iterations);
     options.pair.seed = static_cast<unsigned>(cmd.integer("--seed", static_cast<int>(options.pair.seed)));
     options.smooth.iterations = cmd.integer("--iterations", options.smooth.iterations);
 
