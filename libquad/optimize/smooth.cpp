@@ -59,6 +59,12 @@ class Smoother {
  public:
   Smoother(QuadModel& quads, const Model& t0, const SmoothOptions& options, SmoothReport& report)
       : quads_(quads), mesh_(quads.mesh), projector_(t0), options_(options), report_(report) {
+    Vec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+    for (auto v : t0.mesh.vertices()) {
+      lo.minimize(t0.mesh.point(v));
+      hi.maximize(t0.mesh.point(v));
+    }
+    if (t0.mesh.n_vertices() > 0) offset_allowance_ = options.fix_offset_rel * (hi - lo).norm();
     for (auto f : mesh_.faces())
       if (mesh_.valence(f) != 4)
         throw InputError("smooth: face " + std::to_string(f.idx()) + " has " +
@@ -81,7 +87,7 @@ class Smoother {
 
   void laplacian_pass();
   void merge_doublets();
-  void fix_flat_quads();
+  void fix_flat_quads(bool invalid_only);
   void untangle();
   void rotate_edges();
   void split_low_quads();
@@ -303,7 +309,7 @@ class Smoother {
     return mesh_.is_boundary(mesh_.edge_handle(h)) || quads_.is_curve(mesh_.edge_handle(h));
   }
   bool hexagon_of(HalfedgeHandle shared, std::array<VertexHandle, 6>& ring) const;
-  bool try_hexagon_fix(VertexHandle v, HalfedgeHandle shared);
+  bool try_hexagon_fix(VertexHandle v, HalfedgeHandle shared, bool invalid_only);
   bool try_inner_quad_split(FaceHandle f);
   bool try_rotate_edge(HalfedgeHandle shared);
   bool try_diagonal_collapse(FaceHandle f, int gone_corner);
@@ -328,6 +334,7 @@ class Smoother {
   std::map<int, double> orientation_;  // per surface: +1 or -1
   std::vector<long> reference_tick_;   // per face: tick_ when its reference normal was computed
   std::vector<long> changed_, stuck_;  // see changed()
+  double offset_allowance_ = 0;        // options_.fix_offset_rel times T0's bounding-box diagonal
   long tick_ = 0;
   bool topology_changed_ = false;
 };
@@ -602,7 +609,7 @@ bool Smoother::hexagon_of(HalfedgeHandle shared, std::array<VertexHandle, 6>& ri
 //   (H1, H2, P, R), (H2, H3, H4, P), (P, H4, H5, R), (H0, H1, R, H5),
 // which gives v a second quad: the irregular vertex moves inside, to P and R
 // (valence 3). Undone unless the minimum sj of the region increases.
-bool Smoother::try_hexagon_fix(VertexHandle v, HalfedgeHandle shared) {
+bool Smoother::try_hexagon_fix(VertexHandle v, HalfedgeHandle shared, bool invalid_only) {
   // ring: (a, v, b, c, d, x) when shared = c->a, (c, a, v, b, y, e) when shared = b->c.
   std::array<VertexHandle, 6> ring;
   if (!hexagon_of(shared, ring)) return false;
@@ -614,6 +621,7 @@ bool Smoother::try_hexagon_fix(VertexHandle v, HalfedgeHandle shared) {
   for (int i = 0; i < 6; ++i) H[i] = ring[(i + offset) % 6];
 
   const double before = std::min(face_sj(q), face_sj(n));
+  if (invalid_only && face_sj(q) > kFlatSj) return false;
   const double old_offset = std::max(offsets_[q.idx()], offsets_[n.idx()]);
   const int surface = quads_.surface(q);
   const Vec3 p_point = (mesh_.point(H[1]) + mesh_.point(H[2]) + mesh_.point(H[4]) + mesh_.point(H[5])) / 4;
@@ -646,13 +654,20 @@ bool Smoother::try_hexagon_fix(VertexHandle v, HalfedgeHandle shared) {
     optimize_vertex(R);
   }
   // Kept when sj improves and the new quads stay as close to T0 as the old
-  // ones (on a long thin pair, P and R can land far away on the surface).
+  // ones (on a long thin pair, P and R can land far away on the surface), or,
+  // in the last pass over quads still flat or inverted, within the allowance
+  // (on a curved pair any split moves centroids a little; an invalid quad is worse).
   double new_offset = 0;
   for (FaceHandle f : added) {
     set_reference_normal(f);
     new_offset = std::max(new_offset, offsets_[f.idx()]);
   }
-  if (local_min_sj(added) > before && new_offset <= old_offset + 1e-12) return true;
+  const double allowed = invalid_only ? std::max(old_offset, offset_allowance_) : old_offset;
+  // The last pass also wants the new quads valid against their own normals
+  // (a quad folded over T0 can be valid in its own plane, and the split not).
+  const Tangle after = invalid_only ? tangle(added) : Tangle{};
+  if (local_min_sj(added) > before && new_offset <= allowed + 1e-12 && after.inverted == 0 && after.folded == 0)
+    return true;
   // Not better than the flat quad: put Q and N back.
   const Quad hexagon_q = {ring[0], ring[1], ring[2], ring[3]}, hexagon_n = {ring[3], ring[4], ring[5], ring[0]};
   if (replace_faces(added, {hexagon_q, hexagon_n}, surface).empty()) return false;  // kept, P and R in use
@@ -952,7 +967,9 @@ void Smoother::rotate_edges() {
   }
 }
 
-void Smoother::fix_flat_quads() {
+// With invalid_only, only lone quads still flat or inverted, with the offset allowance.
+void Smoother::fix_flat_quads(bool invalid_only) {
+  update_reference_normals();
   const double cos_flat = std::cos(options_.flat_angle * M_PI / 180);
   // out = v->b in Q and in = a->v must both bound v's fan for Q to be alone in it.
   auto is_flat = [&](HalfedgeHandle out) {
@@ -980,12 +997,12 @@ void Smoother::fix_flat_quads() {
       if (!is_flat(out)) continue;
       // The neighbour across c->a (before a->v) or across b->c (after v->b).
       const HalfedgeHandle c_to_a = mesh_.prev_halfedge_handle(mesh_.prev_halfedge_handle(out));
-      if (try_hexagon_fix(v, c_to_a)) {
+      if (try_hexagon_fix(v, c_to_a, invalid_only)) {
         ++report_.flat_boundary_fixed;
         continue;
       }
       const HalfedgeHandle b_to_c = mesh_.next_halfedge_handle(mesh_.find_halfedge(v, b));
-      if (try_hexagon_fix(v, b_to_c)) ++report_.flat_boundary_fixed;
+      if (try_hexagon_fix(v, b_to_c, invalid_only)) ++report_.flat_boundary_fixed;
     }
   }
 }
@@ -1001,7 +1018,7 @@ void smooth_quads(QuadModel& quads, const Model& t0, const SmoothOptions& option
   r.sj_min_before = smoother.global_min_sj();
   if (options.cleanup) {
     smoother.merge_doublets();
-    smoother.fix_flat_quads();
+    smoother.fix_flat_quads(false);
   }
   if (options.iterations > 0) smoother.laplacian_pass();
   for (int pass = 1; pass < options.iterations; ++pass) {
@@ -1022,6 +1039,7 @@ void smooth_quads(QuadModel& quads, const Model& t0, const SmoothOptions& option
     smoother.collapse_low_quads();
     smoother.split_low_quads();
     smoother.jump_out_of_tangles();
+    smoother.fix_flat_quads(true);
   }
   smoother.update_reference_normals();
   r.sj_min_after = smoother.global_min_sj();

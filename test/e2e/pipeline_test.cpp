@@ -198,14 +198,11 @@ void check_dev_models(Method method, const OpenWork& open) {
 TEST_CASE("dev models mesh to valid all-quad meshes: frontal method", "[e2e][dev]") {
   // Open work of the remesh and quality issues: on these models pairing T1
   // leaves quads that smoothing does not untangle (poorly right-angled T1 near
-  // high-valence vertices; on kurbelwelle.msh one quad flat at a curve vertex,
-  // on the cow one with two nearly coincident corners, both since the
-  // remesher's two-sided fit to T0), and beetle, a defective model, deviates
-  // from T0 beyond the bar and does not reproduce the sheets along two
-  // non-manifold curves (as under the direct method).
+  // high-valence vertices), and beetle, a defective model, deviates from T0
+  // beyond the bar and does not reproduce the sheets along two non-manifold
+  // curves (as under the direct method).
   OpenWork open;
-  open.validity = {"bad_c3d_beetle.obj", "bad_thingi10k_138207.stl", "cad_gmsh_kurbelwelle.msh",
-                   "org_c3d_cow.obj"};
+  open.validity = {"bad_c3d_beetle.obj", "bad_thingi10k_138207.stl"};
   open.distance = {"bad_c3d_beetle.obj"};
   open.topology = {"bad_c3d_beetle.obj"};
   check_dev_models(Method::frontal, open);
@@ -216,7 +213,7 @@ TEST_CASE("dev models mesh to valid all-quad meshes: direct method", "[e2e][dev]
   // still leaves quads with sj <= 0 on these (forced flat configurations and
   // folds of the refined triangulation that smoothing does not undo).
   OpenWork open;
-  open.validity = {"bad_thingi10k_73342.stl", "cad_gmsh_t13_data.stl", "open_c3d_stanford-bunny.obj"};
+  open.validity = {"bad_thingi10k_73342.stl", "cad_gmsh_t13_data.stl"};
   // beetle's refined T0 does not reproduce the sheets along two of its
   // non-manifold curves, and is 0.6% of the diagonal away from T0.
   open.distance = {"bad_c3d_beetle.obj"};
