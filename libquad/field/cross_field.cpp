@@ -272,33 +272,19 @@ field_multigrid::Matrix assemble_rows(const TriMesh& mesh, const std::vector<int
     for (auto h : mesh.voh_range(vertex_of[u])) count += couples[mesh.edge_handle(h).idx()];
   field_multigrid::Matrix a(n, n);
   a.resizeNonZeros(count);
-  int* outer = a.outerIndexPtr();
-  int* inner = a.innerIndexPtr();
-  Complex* value = a.valuePtr();
-  std::vector<int> position(n, -1);  // of a column in the current row
-  int next = 0;
-  outer[0] = 0;
+  field_multigrid::RowWriter row(a);
   for (int u = 0; u < n; ++u) {
-    const int start = next;
-    position[u] = next;
-    inner[next] = u;
-    value[next++] = diagonal[u];
+    row.begin_row();
+    row.add(u, diagonal[u]);
     for (auto h : mesh.voh_range(vertex_of[u])) {
       const EdgeHandle e = mesh.edge_handle(h);
       if (!couples[e.idx()]) continue;
       const int k = unknown[mesh.to_vertex_handle(h).idx()];
-      const Complex a_uk = h == mesh.halfedge_handle(e, 0) ? coupling[e.idx()] : std::conj(coupling[e.idx()]);
-      if (position[k] >= start) {
-        value[position[k]] += a_uk;
-        continue;
-      }
-      position[k] = next;
-      inner[next] = k;
-      value[next++] = a_uk;
+      row.add(k, h == mesh.halfedge_handle(e, 0) ? coupling[e.idx()] : std::conj(coupling[e.idx()]));
     }
-    outer[u + 1] = next;
+    row.end_row(u);
   }
-  a.resizeNonZeros(next);  // fewer when parallel edges merged
+  a.resizeNonZeros(row.entries());  // fewer when parallel edges merged
   return a;
 }
 

@@ -24,27 +24,13 @@ Matrix multiply(const Matrix& a, const Matrix& b) {
         if (marker[kj.col()] != i) marker[kj.col()] = i, ++count;
   Matrix c(rows, cols);
   c.resizeNonZeros(count);
-  int* outer = c.outerIndexPtr();
-  int* inner = c.innerIndexPtr();
-  Complex* value = c.valuePtr();
-  std::fill(marker.begin(), marker.end(), kNone);  // now the position of a column in the current row
-  int next = 0;
-  outer[0] = 0;
+  RowWriter row(c);
   for (int i = 0; i < rows; ++i) {
-    const int start = next;
+    row.begin_row();
     for (Matrix::InnerIterator ik(a, i); ik; ++ik)
-      for (Matrix::InnerIterator kj(b, ik.col()); kj; ++kj) {
-        const int j = static_cast<int>(kj.col());
-        const Complex product = times(ik.value(), kj.value());
-        if (marker[j] >= start) {  // kNone and positions of earlier rows are below start
-          value[marker[j]] += product;
-          continue;
-        }
-        marker[j] = next;
-        inner[next] = j;
-        value[next++] = product;
-      }
-    outer[i + 1] = next;
+      for (Matrix::InnerIterator kj(b, ik.col()); kj; ++kj)
+        row.add(static_cast<int>(kj.col()), times(ik.value(), kj.value()));
+    row.end_row(i);
   }
   return c;
 }
@@ -167,30 +153,16 @@ Matrix smoothed_prolongator(const Matrix& a, const Eigen::VectorXd& inverse_diag
   }
   Matrix p(n, aggregation.count);
   p.resizeNonZeros(count);
-  int* outer = p.outerIndexPtr();
-  int* inner = p.innerIndexPtr();
-  Complex* value = p.valuePtr();
-  std::fill(marker.begin(), marker.end(), kNone);  // now the position of a column in the current row
-  int next = 0;
-  outer[0] = 0;
+  RowWriter row(p);
   for (int i = 0; i < n; ++i) {
-    const int start = next;
-    marker[aggregation.aggregate[i]] = next;
-    inner[next] = aggregation.aggregate[i];
-    value[next++] = tentative[i];
+    row.begin_row();
+    row.add(aggregation.aggregate[i], tentative[i]);
     const double scale = omega * inverse_diagonal[i];
     for (Matrix::InnerIterator it(a, i); it; ++it) {
-      const int k = static_cast<int>(it.col()), c = aggregation.aggregate[k];
-      const Complex term = -scale * times(it.value(), tentative[k]);
-      if (marker[c] >= start) {
-        value[marker[c]] += term;
-        continue;
-      }
-      marker[c] = next;
-      inner[next] = c;
-      value[next++] = term;
+      const int k = static_cast<int>(it.col());
+      row.add(aggregation.aggregate[k], -scale * times(it.value(), tentative[k]));
     }
-    outer[i + 1] = next;
+    row.end_row(i);
   }
   return p;
 }

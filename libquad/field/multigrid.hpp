@@ -25,6 +25,36 @@ inline Complex times(const Complex& a, const Complex& b) {
   return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
 }
 
+// Writes a row-major matrix's storage row by row, summing the entries of a
+// column met twice in one row; the storage is sized beforehand (resizeNonZeros)
+// for every entry a row may bring. A row's columns come in the order they are met.
+class RowWriter {
+ public:
+  explicit RowWriter(Matrix& m)
+      : position_(m.cols(), -1), outer_(m.outerIndexPtr()), inner_(m.innerIndexPtr()), value_(m.valuePtr()) {
+    outer_[0] = 0;
+  }
+  void begin_row() { start_ = next_; }
+  void add(int col, const Complex& v) {
+    if (position_[col] >= start_) {  // -1 and positions of earlier rows are below start_
+      value_[position_[col]] += v;
+      return;
+    }
+    position_[col] = next_;
+    inner_[next_] = col;
+    value_[next_++] = v;
+  }
+  void end_row(int row) { outer_[row + 1] = next_; }
+  int entries() const { return next_; }
+
+ private:
+  std::vector<int> position_;  // of a column in the current row
+  int* outer_;
+  int* inner_;
+  Complex* value_;
+  int start_ = 0, next_ = 0;
+};
+
 struct HierarchyOptions {
   // Off-diagonal a_ij is a strong connection when |a_ij| >= strength *
   // sqrt(a_ii a_jj); only strong connections join aggregates.
