@@ -3,6 +3,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "core/stopwatch.hpp"
 #include "field/field_records.hpp"
 #include "io/model_io.hpp"
 #include "pipeline/cli.hpp"
@@ -51,7 +52,7 @@ int main(int argc, char** argv) {
     flags.push_back({"--crosses", "FILE.obj", "write the crosses as segments, singularities as points"});
     lq::cli::CommandLine cmd("quad-field", "[IN] [-o OUT] [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;
-    lq::cli::Stopwatch clock;
+    lq::Stopwatch clock;
 
     lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());
     const double t_read = clock.lap();

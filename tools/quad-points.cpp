@@ -4,6 +4,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "core/stopwatch.hpp"
 #include "field/field_records.hpp"
 #include "io/model_io.hpp"
 #include "pipeline/cli.hpp"
@@ -47,7 +48,7 @@ int main(int argc, char** argv) {
     flags.push_back({"--cloud", "FILE.ply", "write the points as a PLY point cloud, labels as two colours"});
     lq::cli::CommandLine cmd("quad-points", "[IN] [-o OUT] [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;
-    lq::cli::Stopwatch clock;
+    lq::Stopwatch clock;
 
     lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());
     const double t_read = clock.lap();

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/stopwatch.hpp"
 #include "io/model_io.hpp"
 #include "pipeline/cli.hpp"
 #include "pipeline/pipeline.hpp"
@@ -17,7 +18,7 @@ int main(int argc, char** argv) {
     flags.push_back({"--snap", "R", "a point this close to a vertex or edge (times the local edge length) lands on it (default 0.001)"});
     lq::cli::CommandLine cmd("quad-remesh", "[IN] [-o OUT] [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;
-    lq::cli::Stopwatch clock;
+    lq::Stopwatch clock;
 
     lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());
     lq::cli::classify_input(cmd, model);

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "core/stopwatch.hpp"
 #include "pipeline/cli.hpp"
 #include "pipeline/pipeline.hpp"
 
@@ -12,7 +13,7 @@ int main(int argc, char** argv) {
     flags.push_back({"--alpha", "A", "exclusion square of a point: A times h (default 0.75)"});
     flags.push_back({"--relax", "N", "relaxation sweeps of the surface points in their cross frame (default 0)"});
     flags.push_back({"--seed", "S", "seed of the random labels (default 1)"});
-    flags.push_back({"--iterations", "N", "smoothing passes (default 1)"});
+    for (const lq::cli::Flag& f : lq::cli::smooth_flags()) flags.push_back(f);
     lq::cli::CommandLine cmd("quadmesh", "IN -o OUT [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;
     if (cmd.positional().empty()) throw lq::cli::UsageError("no input file (see --help)");
@@ -25,10 +26,10 @@ int main(int argc, char** argv) {
     options.points.alpha = cmd.number("--alpha", options.points.alpha);
     options.points.relax_iterations = cmd.integer("--relax", options.points.relax_iterations);
     options.pair.seed = static_cast<unsigned>(cmd.integer("--seed", static_cast<int>(options.pair.seed)));
-    options.smooth.iterations = cmd.integer("--iterations", options.smooth.iterations);
+    options.smooth = lq::cli::smooth_options(cmd);
 
     lq::Stats stats;
-    lq::cli::Stopwatch clock;
+    lq::Stopwatch clock;
     lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());
     options.size = lq::size_options(cmd, model);
     stats.time.push_back({"read", clock.lap()});

@@ -104,18 +104,32 @@ ClassifyOptions classify_options(const CommandLine& cmd) {
   return options;
 }
 
+std::vector<Flag> smooth_flags() {
+  return {
+      {"--optimize", "L", "0: pairing's quads as they are; 1: one smoothing pass and cleanup (default); "
+                          "2: thorough: up to 4 passes, each kept only when it keeps the minimum sj"},
+      {"--iterations", "N", "smoothing passes (default: 1, or 4 with --optimize 2)"},
+  };
+}
+
+SmoothOptions smooth_options(const CommandLine& cmd) {
+  SmoothOptions options;
+  const int level = cmd.integer("--optimize", 1);
+  if (level < 0 || level > 2) throw UsageError("--optimize: 0, 1 or 2, not " + cmd.text("--optimize"));
+  if (level == 0) {
+    options.iterations = 0;
+    options.cleanup = false;
+  } else if (level == 2) {
+    constexpr int kThoroughPasses = 4;
+    options.iterations = kThoroughPasses;
+  }
+  options.iterations = cmd.integer("--iterations", options.iterations);
+  return options;
+}
+
 void classify_input(const CommandLine& cmd, Model& model) {
   if (!model.classified) classify_stage(model, classify_options(cmd));
 }
-
-double Stopwatch::lap() {
-  const Clock::time_point now = Clock::now();
-  const double seconds = std::chrono::duration<double>(now - lap_).count();
-  lap_ = now;
-  return seconds;
-}
-
-double Stopwatch::total() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
 
 template <class Mesh>
 void write_output(const CommandLine& cmd, const ModelT<Mesh>& model) {

@@ -3,7 +3,6 @@
 // one-line error on stderr.
 #pragma once
 
-#include <chrono>
 #include <functional>
 #include <map>
 #include <stdexcept>
@@ -12,6 +11,7 @@
 
 #include "classify/classify.hpp"
 #include "core/model.hpp"
+#include "optimize/smooth.hpp"
 
 namespace lq::cli {
 
@@ -65,24 +65,17 @@ ModelT<Mesh> read_input(const CommandLine& cmd, const std::string& path);
 // The classification of the common flags (--angle).
 ClassifyOptions classify_options(const CommandLine& cmd);
 
+// The optimisation flags of quadmesh and quad-smooth: --optimize L (0 none,
+// 1 fast, 2 thorough) and --iterations N (smoothing passes; overrides L's).
+std::vector<Flag> smooth_flags();
+SmoothOptions smooth_options(const CommandLine& cmd);
+
 // Classifies a tool's input with classify_options(cmd) unless its sidecar
 // says it already is.
 void classify_input(const CommandLine& cmd, Model& model);
 
 // Whether a flag of common_and_size_field_flags beyond the common ones was given.
 bool size_field_requested(const CommandLine& cmd);
-
-// Wall-clock seconds of the tools' stage timings.
-class Stopwatch {
- public:
-  // Seconds since the last lap (or the start), and a new lap begins.
-  double lap();
-  double total() const;
-
- private:
-  using Clock = std::chrono::steady_clock;
-  Clock::time_point start_ = Clock::now(), lap_ = start_;
-};
 
 // Writes the tool's output model to -o (default "-": OBJ on stdout).
 template <class Mesh>

@@ -2,12 +2,12 @@
 
 #include <sys/resource.h>
 
-#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/stopwatch.hpp"
 #include "field/field_records.hpp"
 #include "pipeline/cli.hpp"
 #include "remesh/flip.hpp"
@@ -15,19 +15,6 @@
 
 namespace lq {
 namespace {
-
-class Stopwatch {
- public:
-  double lap() {
-    const auto now = std::chrono::steady_clock::now();
-    const double seconds = std::chrono::duration<double>(now - start_).count();
-    start_ = now;
-    return seconds;
-  }
-
- private:
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
 
 double bbox_diagonal(const TriMesh& mesh) {
   Vec3 lo(HUGE_VAL, HUGE_VAL, HUGE_VAL), hi(-HUGE_VAL, -HUGE_VAL, -HUGE_VAL);

@@ -260,6 +260,40 @@ TEST_CASE("piped stages give the mesh of quadmesh", "[e2e][pipe]") {
   }
 }
 
+namespace {
+// A number of the stats JSON, by key ("sj_mean": 0.98).
+double stats_number(const std::string& json, const std::string& key) {
+  const std::size_t at = json.find("\"" + key + "\": ");
+  REQUIRE(at != std::string::npos);
+  return std::stod(json.substr(at + key.size() + 4));
+}
+}  // namespace
+
+TEST_CASE("quadmesh --optimize levels", "[e2e][optimize]") {
+  const std::string dir = temp_dir();
+  const std::string bin = LQ_BIN_DIR;
+  const std::string model = LQ_SOURCE_DIR "/models/bracket.msh";
+  std::map<int, std::string> stats;
+  for (int level : {0, 1, 2}) {
+    const std::string json = dir + "/" + std::to_string(level) + ".json";
+    REQUIRE(shell(bin + "/quadmesh " + model + " -q --optimize " + std::to_string(level) + " -o " + dir +
+                  "/out.obj --stats " + json) == 0);
+    stats[level] = slurp(json);
+  }
+  // Level 0 leaves pairing's quads as they are: on T1's points, some fold.
+  CHECK(stats_number(stats[0], "inverted") > 0);
+  for (int level : {1, 2}) {
+    INFO("level " << level);
+    CHECK(stats_number(stats[level], "inverted") == 0);
+    CHECK(stats_number(stats[level], "sj_min") > 0.2);
+    CHECK(stats_number(stats[level], "sj_mean") > stats_number(stats[0], "sj_mean"));
+  }
+  // Each further pass of the thorough level is kept only when it keeps the minimum.
+  CHECK(stats_number(stats[2], "sj_min") >= stats_number(stats[1], "sj_min"));
+  CHECK(stats_number(stats[2], "sj_mean") >= stats_number(stats[1], "sj_mean"));
+  CHECK(shell(bin + "/quadmesh " + model + " --optimize 3 -o " + dir + "/x.obj 2>/dev/null") == 2);
+}
+
 TEST_CASE("bad input: exit 3, one line, no output left behind", "[e2e][bad]") {
   const std::string dir = temp_dir();
   const std::string bin = LQ_BIN_DIR;
