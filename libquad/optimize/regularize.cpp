@@ -1,0 +1,532 @@
+#include "optimize/regularize.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <map>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "core/error.hpp"
+#include "optimize/projection.hpp"
+#include "quality/quality.hpp"
+
+namespace lq {
+namespace {
+
+constexpr int kNone = QuadModel::kNone;
+using Quad = std::array<VertexHandle, 4>;
+
+// The faces of a vertex between two cuts (curve, boundary or surface change
+// edges), or all of them for an interior vertex, and the count that is regular
+// there: 4 inside, the fan angle over 90 degrees (at least 1) on a cut.
+struct Fan {
+  int faces = 0;
+  int ideal = 4;
+  // The deviation change when the fan gains `change` faces.
+  int delta(int change) const { return std::abs(faces + change - ideal) - std::abs(faces - ideal); }
+};
+
+// A candidate operation: its deviation change and how to apply it.
+struct Candidate {
+  enum Kind { Rotate, Collapse, Split } kind;
+  explicit Candidate(Kind k) : kind(k) {}
+  int delta = 0;
+  HalfedgeHandle h;  // Rotate: the shared halfedge; Split: first fan edge
+  int k = 0;         // Rotate: new diagonal H[k]-H[k+3]; Split: fan size m; Collapse: gone's valence
+  FaceHandle f;      // Collapse: the quad
+  int gone = 0;      // Collapse: corner index merged into the opposite one
+  // The operation by vertex indices, which an undo keeps (it renews faces and halfedges).
+  std::array<int, 4> key{};
+};
+
+class Regularizer {
+ public:
+  Regularizer(QuadModel& quads, const Model& t0, const RegularizeOptions& options, RegularizeReport& report)
+      : quads_(quads), mesh_(quads.mesh), projector_(t0), options_(options), report_(report) {
+    for (auto f : mesh_.faces())
+      if (mesh_.valence(f) != 4)
+        throw InputError("regularize: face " + std::to_string(f.idx()) + " has " +
+                         std::to_string(mesh_.valence(f)) + " sides; the input must be all-quad");
+    orient_surfaces();
+  }
+
+  // One pass over the irregular vertices; returns the operations accepted.
+  int sweep();
+  int irregular_interior() const {
+    int n = 0;
+    for (auto v : mesh_.vertices())
+      if (!mesh_.is_isolated(v) && interior(v)) n += mesh_.valence(v) != 4;
+    return n;
+  }
+  int deviation() const {
+    int sum = 0;
+    for (auto v : mesh_.vertices()) {
+      if (mesh_.is_isolated(v)) continue;
+      if (interior(v)) {
+        sum += std::abs(static_cast<int>(mesh_.valence(v)) - 4);
+        continue;
+      }
+      // One fan per cut outgoing halfedge that starts it (the face on its left).
+      for (auto h : mesh_.voh_range(v))
+        if (!mesh_.is_boundary(h) && cuts(h)) {
+          const Fan f = fan(v, mesh_.face_handle(h));
+          sum += std::abs(f.faces - f.ideal);
+        }
+    }
+    return sum;
+  }
+  bool topology_changed() const { return topology_changed_; }
+
+ private:
+  Quad quad(FaceHandle f) const {
+    Quad q;
+    int i = 0;
+    for (auto v : mesh_.fv_range(f)) {
+      if (i == 4) throw MeshingError("regularize: a face has more than four sides");
+      q[i++] = v;
+    }
+    if (i != 4) throw MeshingError("regularize: a face has fewer than four sides");
+    return q;
+  }
+  bool cuts(HalfedgeHandle h) const {
+    const EdgeHandle e = mesh_.edge_handle(h);
+    if (mesh_.is_boundary(e) || quads_.is_curve(e)) return true;
+    return quads_.surface(mesh_.face_handle(h)) != quads_.surface(mesh_.opposite_face_handle(h));
+  }
+  bool interior(VertexHandle v) const {
+    if (quads_.has_copies(v) || mesh_.is_boundary(v)) return false;
+    for (auto h : mesh_.voh_range(v))
+      if (cuts(h)) return false;
+    return true;
+  }
+  // Interior and on a surface T0 has: the vertices that relax and may go.
+  bool free(VertexHandle v) const {
+    return !quads_.is_corner(v) && !mesh_.is_isolated(v) && interior(v) &&
+           projector_.has_surface(quads_.surface(*mesh_.vf_range(v).begin()));
+  }
+  HalfedgeHandle outgoing(VertexHandle v, FaceHandle f) const {
+    for (auto h : mesh_.fh_range(f))
+      if (mesh_.from_vertex_handle(h) == v) return h;
+    return HalfedgeHandle();
+  }
+  // The angle at v of the face of outgoing halfedge h.
+  double corner_angle(HalfedgeHandle h) const {
+    const Vec3 p = mesh_.point(mesh_.from_vertex_handle(h));
+    const Vec3 u = mesh_.point(mesh_.to_vertex_handle(h)) - p;
+    const Vec3 w = mesh_.point(mesh_.from_vertex_handle(mesh_.prev_halfedge_handle(h))) - p;
+    return std::atan2(OpenMesh::cross(u, w).norm(), OpenMesh::dot(u, w));
+  }
+  // The fan of v that holds its face f: walked both ways from f up to a cut.
+  Fan fan(VertexHandle v, FaceHandle f) const {
+    if (interior(v)) return {static_cast<int>(mesh_.valence(v)), 4};
+    const HalfedgeHandle start = outgoing(v, f);
+    Fan result;
+    double angle = 0;
+    // Forwards: across the edge of the incoming halfedge, up to a cut.
+    HalfedgeHandle h = start;
+    bool closed = false;
+    while (true) {
+      ++result.faces;
+      angle += corner_angle(h);
+      const HalfedgeHandle in = mesh_.prev_halfedge_handle(h);
+      if (cuts(in)) break;
+      h = mesh_.opposite_halfedge_handle(in);
+      if ((closed = h == start)) break;  // copies of a non-manifold point, no cut on this sheet
+    }
+    // Backwards: across the edge of the outgoing halfedge, up to a cut.
+    for (h = start; !closed && !cuts(h);) {
+      h = mesh_.next_halfedge_handle(mesh_.opposite_halfedge_handle(h));
+      ++result.faces;
+      angle += corner_angle(h);
+    }
+    result.ideal = std::max(1, static_cast<int>(std::lround(angle / (M_PI / 2))));
+    return result;
+  }
+  // Whether v keeps enough faces when its fan at f loses one: three at an
+  // interior vertex (two is a doublet), one in a fan at a cut.
+  bool can_lose_face(VertexHandle v, FaceHandle f) const {
+    return fan(v, f).faces >= (interior(v) ? 4 : 2);
+  }
+  bool irregular(VertexHandle v) const {
+    if (mesh_.is_isolated(v)) return false;
+    if (interior(v)) return mesh_.valence(v) != 4;
+    for (auto f : mesh_.vf_range(v)) {
+      const Fan fn = fan(v, f);
+      if (fn.faces != fn.ideal) return true;
+    }
+    return false;
+  }
+
+  // Orientation: the T0 normal at the face centroid, turned by its surface's sign.
+  Vec3 reference_normal(FaceHandle f) {
+    const int surface = quads_.surface(f);
+    if (!projector_.has_surface(surface)) return Vec3(0, 0, 0);
+    if (f.idx() >= static_cast<int>(face_hints_.size())) face_hints_.resize(mesh_.n_faces(), -1);
+    Vec3 c(0, 0, 0);
+    for (auto v : mesh_.fv_range(f)) c += mesh_.point(v);
+    projector_.onto_surface(c / 4, surface, face_hints_[f.idx()]);
+    auto it = orientation_.find(surface);
+    return projector_.triangle_normal(face_hints_[f.idx()]) * (it == orientation_.end() ? 1.0 : it->second);
+  }
+  Vec3 principal_normal(const Quad& q) const {
+    const Vec3 p[4] = {mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3])};
+    return OpenMesh::cross((p[1] - p[0]) + (p[2] - p[3]), (p[2] - p[1]) + (p[3] - p[0]));
+  }
+  // T0 and the quads may be wound oppositely: each surface takes the majority
+  // orientation of its quads against T0.
+  void orient_surfaces() {
+    std::map<int, int> votes;
+    for (auto f : mesh_.faces())
+      votes[quads_.surface(f)] += OpenMesh::dot(principal_normal(quad(f)), reference_normal(f)) >= 0 ? 1 : -1;
+    for (const auto& [surface, vote] : votes) orientation_[surface] = vote >= 0 ? 1.0 : -1.0;
+  }
+  // Verdict's sj, or -1 for a quad folded over T0 (its principal normal against T0's).
+  double face_sj(FaceHandle f) {
+    const Quad q = quad(f);
+    if (OpenMesh::dot(principal_normal(q), reference_normal(f)) < 0) return -1;
+    return scaled_jacobian(mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3]));
+  }
+  double min_sj(const std::set<FaceHandle>& faces) {
+    double sj = std::numeric_limits<double>::max();
+    for (FaceHandle f : faces) sj = std::min(sj, face_sj(f));
+    return sj;
+  }
+  std::set<FaceHandle> faces_around(const std::set<VertexHandle>& vertices) const {
+    std::set<FaceHandle> faces;
+    for (VertexHandle v : vertices)
+      if (!mesh_.status(v).deleted())
+        for (auto f : mesh_.vf_range(v)) faces.insert(f);
+    return faces;
+  }
+  int& hint(VertexHandle v) {
+    if (v.idx() >= static_cast<int>(hints_.size())) hints_.resize(mesh_.n_vertices(), -1);
+    return hints_[v.idx()];
+  }
+
+  void candidates_at(VertexHandle v, std::vector<Candidate>& out) const;
+  bool rotation(HalfedgeHandle shared, std::array<VertexHandle, 6>& H) const;
+  bool apply(const Candidate& c);
+  // The edit machinery: replace faces, move vertices, check, keep or undo.
+  struct Edit {
+    std::vector<Quad> old_quads;
+    std::vector<int> old_surfaces;
+    std::map<std::pair<int, int>, int> curve_of;
+    std::vector<FaceHandle> added;
+    std::vector<std::pair<VertexHandle, Vec3>> old_points;
+    std::vector<std::pair<VertexHandle, int>> old_hints;
+    std::vector<VertexHandle> new_vertices;
+  };
+  std::pair<int, int> edge_key(HalfedgeHandle h) const {
+    const int a = mesh_.from_vertex_handle(h).idx(), b = mesh_.to_vertex_handle(h).idx();
+    return {std::min(a, b), std::max(a, b)};
+  }
+  std::vector<FaceHandle> add_quads(const std::vector<Quad>& quads, const std::vector<int>& surfaces,
+                                    const std::map<std::pair<int, int>, int>& curve_of);
+  bool replace(Edit& edit, const std::vector<FaceHandle>& old_faces, const std::vector<Quad>& new_quads);
+  void move(Edit& edit, VertexHandle v, const Vec3& p);
+  void undo(Edit& edit);
+  bool finish(Edit& edit, const std::set<VertexHandle>& touched, double before);
+  std::set<VertexHandle> region_of(const std::set<VertexHandle>& touched) const {
+    std::set<VertexHandle> region = touched;
+    for (VertexHandle v : touched)
+      for (auto w : mesh_.vv_range(v)) region.insert(w);
+    return region;
+  }
+
+  QuadModel& quads_;
+  PolyMesh& mesh_;
+  const T0Projector projector_;
+  const RegularizeOptions& options_;
+  RegularizeReport& report_;
+  std::vector<int> hints_;       // per vertex: t0 triangle of its last projection
+  std::vector<int> face_hints_;  // per face: t0 triangle nearest its centroid
+  std::map<int, double> orientation_;  // per surface: +1 or -1
+  bool topology_changed_ = false;
+};
+
+// The hexagon H0..H5 of the quads on either side of `shared` (H0 its end, the
+// quad of `shared` H0..H3, the other H3, H4, H5, H0), when both are on one
+// surface, shared is no cut and the six vertices are distinct.
+bool Regularizer::rotation(HalfedgeHandle shared, std::array<VertexHandle, 6>& H) const {
+  if (cuts(shared)) return false;
+  H[0] = mesh_.to_vertex_handle(shared);
+  HalfedgeHandle h = shared;
+  for (int i = 1; i < 4; ++i) H[i] = mesh_.to_vertex_handle(h = mesh_.next_halfedge_handle(h));
+  h = mesh_.next_halfedge_handle(mesh_.opposite_halfedge_handle(shared));
+  H[4] = mesh_.to_vertex_handle(h);
+  H[5] = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h));
+  return std::set<VertexHandle>(H.begin(), H.end()).size() == 6;
+}
+
+// Every operation that involves v, with its deviation change: rotations of the
+// edges of v's quads, collapses of their diagonals (a doublet goes by the
+// collapse of its valence-2 vertex into the opposite corner of one of its
+// quads) and v's split.
+void Regularizer::candidates_at(VertexHandle v, std::vector<Candidate>& out) const {
+  const bool v_interior = interior(v);
+  const int n = static_cast<int>(mesh_.valence(v));
+  std::set<EdgeHandle> edges;
+  for (auto f : mesh_.vf_range(v)) {
+    for (auto h : mesh_.fh_range(f)) {
+      if (!edges.insert(mesh_.edge_handle(h)).second) continue;
+      std::array<VertexHandle, 6> H;
+      if (!rotation(h, H)) continue;
+      const FaceHandle q = mesh_.face_handle(h), other = mesh_.opposite_face_handle(h);
+      if (!can_lose_face(H[0], q) || !can_lose_face(H[3], q)) continue;
+      const int lose = fan(H[0], q).delta(-1) + fan(H[3], q).delta(-1);
+      for (int k : {1, 2}) {
+        if (mesh_.find_halfedge(H[k], H[k + 3]).is_valid()) continue;
+        Candidate c(Candidate::Rotate);
+        c.h = h;
+        c.k = k;
+        c.key = {Candidate::Rotate, H[0].idx(), H[3].idx(), H[k].idx()};
+        c.delta = lose + fan(H[k], q).delta(1) + fan(H[k + 3], other).delta(1);
+        out.push_back(c);
+      }
+    }
+    const Quad q = quad(f);
+    for (int i = 0; i < 4; ++i) {
+      const VertexHandle gone = q[i], kept = q[(i + 2) % 4], b = q[(i + 1) % 4], d = q[(i + 3) % 4];
+      if (!free(gone) || mesh_.find_halfedge(gone, kept).is_valid()) continue;
+      if (!can_lose_face(b, f) || !can_lose_face(d, f)) continue;
+      const int gone_valence = static_cast<int>(mesh_.valence(gone));
+      Candidate c(Candidate::Collapse);
+      c.f = f;
+      c.gone = i;
+      c.k = gone_valence;
+      c.key = {Candidate::Collapse, gone.idx(), kept.idx(), 0};
+      c.delta = -std::abs(gone_valence - 4) + fan(kept, f).delta(gone_valence - 2) + fan(b, f).delta(-1) +
+                fan(d, f).delta(-1);
+      out.push_back(c);
+    }
+  }
+  if (v_interior && n >= 5 && free(v)) {
+    // Outgoing halfedges in rotation order; face(h[i]) lies between edges h[i] and h[i+1].
+    std::vector<HalfedgeHandle> h = {mesh_.halfedge_handle(v)};
+    for (int i = 1; i < n; ++i) h.push_back(mesh_.opposite_halfedge_handle(mesh_.prev_halfedge_handle(h.back())));
+    // Fans of m <= n - m faces; with m == n - m, i and i + m give the same split.
+    for (int m = 2; 2 * m <= n; ++m)
+      for (int i = 0; i < n && !(2 * m == n && i >= m); ++i) {
+        const int j = (i + m) % n;
+        const VertexHandle b = mesh_.to_vertex_handle(h[i]), d = mesh_.to_vertex_handle(h[j]);
+        Candidate c(Candidate::Split);
+        c.h = h[i];
+        c.k = m;
+        c.key = {Candidate::Split, v.idx(), b.idx(), d.idx()};
+        c.delta = std::abs(m + 1 - 4) + std::abs(n - m + 1 - 4) - std::abs(n - 4) +
+                  fan(b, mesh_.face_handle(h[i])).delta(1) + fan(d, mesh_.face_handle(h[j])).delta(1);
+        out.push_back(c);
+      }
+  }
+}
+
+std::vector<FaceHandle> Regularizer::add_quads(const std::vector<Quad>& quads, const std::vector<int>& surfaces,
+                                               const std::map<std::pair<int, int>, int>& curve_of) {
+  std::vector<FaceHandle> added;
+  for (const Quad& q : quads) {
+    const FaceHandle f = mesh_.add_face(std::vector<VertexHandle>(q.begin(), q.end()));
+    if (!f.is_valid()) {
+      for (FaceHandle g : added) mesh_.delete_face(g, false);
+      return {};
+    }
+    added.push_back(f);
+  }
+  for (std::size_t i = 0; i < added.size(); ++i) {
+    mesh_.property(quads_.f_surface, added[i]) = surfaces[i];
+    for (auto h : mesh_.fh_range(added[i])) {
+      auto it = curve_of.find(edge_key(h));
+      mesh_.property(quads_.e_curve, mesh_.edge_handle(h)) = it == curve_of.end() ? kNone : it->second;
+    }
+  }
+  return added;
+}
+
+// Replaces old_faces by new_quads (on the first old face's surface), keeping
+// the curve ids of surviving edges. False, with the old faces back, when the
+// new ones do not fit.
+bool Regularizer::replace(Edit& edit, const std::vector<FaceHandle>& old_faces, const std::vector<Quad>& new_quads) {
+  const int surface = quads_.surface(old_faces.front());
+  for (FaceHandle f : old_faces) {
+    edit.old_quads.push_back(quad(f));
+    edit.old_surfaces.push_back(quads_.surface(f));
+    for (auto h : mesh_.fh_range(f)) edit.curve_of[edge_key(h)] = quads_.curve(mesh_.edge_handle(h));
+  }
+  for (FaceHandle f : old_faces) mesh_.delete_face(f, false);
+  edit.added = add_quads(new_quads, std::vector<int>(new_quads.size(), surface), edit.curve_of);
+  topology_changed_ = true;
+  if (!edit.added.empty()) return true;
+  undo(edit);
+  return false;
+}
+
+void Regularizer::move(Edit& edit, VertexHandle v, const Vec3& p) {
+  edit.old_points.push_back({v, mesh_.point(v)});
+  edit.old_hints.push_back({v, hint(v)});
+  mesh_.set_point(v, projector_.onto_surface(p, quads_.surface(*mesh_.vf_range(v).begin()), hint(v)));
+}
+
+void Regularizer::undo(Edit& edit) {
+  for (auto it = edit.old_points.rbegin(); it != edit.old_points.rend(); ++it) mesh_.set_point(it->first, it->second);
+  for (auto it = edit.old_hints.rbegin(); it != edit.old_hints.rend(); ++it) hint(it->first) = it->second;
+  for (FaceHandle f : edit.added) mesh_.delete_face(f, false);
+  if (add_quads(edit.old_quads, edit.old_surfaces, edit.curve_of).empty())
+    throw MeshingError("regularize: an undone operation could not restore its faces");
+  for (VertexHandle v : edit.new_vertices) mesh_.delete_vertex(v, false);
+}
+
+// Relaxes the free vertices of the region (touched and their neighbours) and
+// keeps the edit when the region is unfolded and its minimum sj is at least
+// min(before, sj_floor).
+bool Regularizer::finish(Edit& edit, const std::set<VertexHandle>& touched, double before) {
+  std::set<VertexHandle> region = region_of(touched);
+  std::vector<VertexHandle> movers;
+  for (VertexHandle v : region)
+    if (!mesh_.status(v).deleted() && free(v)) movers.push_back(v);
+  for (int iteration = 0; iteration < options_.relax_iterations; ++iteration)
+    for (VertexHandle v : movers) {
+      Vec3 centre(0, 0, 0);
+      int neighbours = 0;
+      for (auto w : mesh_.vv_range(v)) centre += mesh_.point(w), ++neighbours;
+      move(edit, v, centre / neighbours);
+    }
+  const double after = min_sj(faces_around(region));
+  if (after > 0 && after >= std::min(before, options_.sj_floor)) return true;
+  undo(edit);
+  ++report_.undone;
+  return false;
+}
+
+bool Regularizer::apply(const Candidate& c) {
+  Edit edit;
+  std::set<VertexHandle> touched;
+  std::vector<FaceHandle> old_faces;
+  std::vector<Quad> new_quads;
+  VertexHandle gone;
+  switch (c.kind) {
+    case Candidate::Rotate: {
+      std::array<VertexHandle, 6> H;
+      rotation(c.h, H);
+      touched.insert(H.begin(), H.end());
+      old_faces = {mesh_.face_handle(c.h), mesh_.opposite_face_handle(c.h)};
+      auto quad_from = [&](int s) { return Quad{H[s % 6], H[(s + 1) % 6], H[(s + 2) % 6], H[(s + 3) % 6]}; };
+      new_quads = {quad_from(c.k), quad_from(c.k + 3)};
+      break;
+    }
+    case Candidate::Collapse: {
+      const Quad q = quad(c.f);
+      gone = q[c.gone];
+      const VertexHandle kept = q[(c.gone + 2) % 4];
+      // A neighbour of both besides the side corners would get two edges to kept.
+      for (auto w : mesh_.vv_range(gone))
+        if (w != q[(c.gone + 1) % 4] && w != q[(c.gone + 3) % 4] && mesh_.find_halfedge(kept, w).is_valid())
+          return false;
+      touched.insert(q.begin(), q.end());
+      for (auto w : mesh_.vv_range(gone)) touched.insert(w);
+      old_faces.push_back(c.f);
+      for (auto g : mesh_.vf_range(gone)) {
+        if (g == c.f) continue;
+        old_faces.push_back(g);
+        Quad merged = quad(g);
+        std::replace(merged.begin(), merged.end(), gone, kept);
+        if (std::set<VertexHandle>(merged.begin(), merged.end()).size() != 4) return false;
+        new_quads.push_back(merged);
+      }
+      break;
+    }
+    case Candidate::Split: {
+      // v splits into v1 (the m faces from edge h to edge h + m) and v; the
+      // new quad (v1, b, v, d) fills the gap between them.
+      const VertexHandle v = mesh_.from_vertex_handle(c.h);
+      std::vector<HalfedgeHandle> h = {c.h};
+      for (int i = 0; i < c.k; ++i) h.push_back(mesh_.opposite_halfedge_handle(mesh_.prev_halfedge_handle(h.back())));
+      const VertexHandle b = mesh_.to_vertex_handle(h.front()), d = mesh_.to_vertex_handle(h.back());
+      Vec3 inner(0, 0, 0);
+      for (int i = 1; i < c.k; ++i) inner += mesh_.point(mesh_.to_vertex_handle(h[i]));
+      inner /= c.k - 1;
+      const VertexHandle v1 = quads_.add_vertex((2 * mesh_.point(v) + inner) / 3);
+      edit.new_vertices.push_back(v1);
+      if (quads_.label(v) != kNone) quads_.set_label(v1, quads_.label(v));
+      hint(v1) = hint(v);
+      for (int i = 0; i < c.k; ++i) {
+        const FaceHandle g = mesh_.face_handle(h[i]);
+        old_faces.push_back(g);
+        Quad renamed = quad(g);
+        std::replace(renamed.begin(), renamed.end(), v, v1);
+        new_quads.push_back(renamed);
+      }
+      // The first fan face holds v -> b, so the new quad runs b -> v1.
+      new_quads.push_back(Quad{b, v1, d, v});
+      touched = {v, v1, b, d};
+      for (auto w : mesh_.vv_range(v)) touched.insert(w);
+      break;
+    }
+  }
+  std::set<VertexHandle> before_region = region_of(touched);
+  touched.erase(gone);
+  const double before = min_sj(faces_around(before_region));
+  if (!replace(edit, old_faces, new_quads)) return false;
+  if (c.kind == Candidate::Collapse) {
+    const Quad q = edit.old_quads.front();
+    const VertexHandle kept = q[(c.gone + 2) % 4];
+    if (free(kept)) move(edit, kept, (mesh_.point(kept) + mesh_.point(gone)) / 2);
+  }
+  if (!finish(edit, touched, before)) return false;
+  if (gone.is_valid()) mesh_.delete_vertex(gone, false);
+  return true;
+}
+
+int Regularizer::sweep() {
+  std::vector<VertexHandle> targets;
+  for (auto v : mesh_.vertices())
+    if (irregular(v)) targets.push_back(v);
+  int accepted = 0;
+  for (VertexHandle v : targets) {
+    // A failed operation is undone with new faces: the candidates are listed
+    // again after it, and the ones tried are known by their vertices.
+    std::set<std::array<int, 4>> tried;
+    while (static_cast<int>(tried.size()) < options_.max_candidates) {
+      if (mesh_.status(v).deleted() || !irregular(v)) break;
+      std::vector<Candidate> candidates;
+      candidates_at(v, candidates);
+      const Candidate* best = nullptr;
+      for (const Candidate& c : candidates)
+        if (!tried.count(c.key) && (!best || c.delta < best->delta)) best = &c;
+      // A doublet goes even when its two neighbours leave 4 for 3.
+      const bool doublet = best && best->kind == Candidate::Collapse && best->k == 2;
+      if (!best || best->delta > (doublet ? 0 : -1)) break;
+      tried.insert(best->key);
+      if (!apply(*best)) continue;
+      ++accepted;
+      switch (best->kind) {
+        case Candidate::Rotate: ++report_.edges_rotated; break;
+        case Candidate::Collapse: ++(doublet ? report_.doublets_removed : report_.diagonals_collapsed); break;
+        case Candidate::Split: ++report_.vertices_split; break;
+      }
+      break;
+    }
+  }
+  return accepted;
+}
+
+}  // namespace
+
+RegularizeReport regularize_quads(QuadModel& quads, const Model& t0, const RegularizeOptions& options) {
+  if (options.sweeps < 0 || options.relax_iterations < 0 || options.max_candidates < 0)
+    throw InputError("regularize: sweeps, relax_iterations and max_candidates must be >= 0");
+  RegularizeReport report;
+  Regularizer regularizer(quads, t0, options, report);
+  report.irregular_before = regularizer.irregular_interior();
+  report.deviation_before = regularizer.deviation();
+  for (int sweep = 0; sweep < options.sweeps; ++sweep)
+    if (regularizer.sweep() == 0) break;
+  report.irregular_after = regularizer.irregular_interior();
+  report.deviation_after = regularizer.deviation();
+  if (regularizer.topology_changed()) compact(quads);
+  return report;
+}
+
+}  // namespace lq

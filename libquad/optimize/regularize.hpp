@@ -1,0 +1,43 @@
+// quad-regularize: topological optimisation of an all-quad mesh, fewer
+// irregular vertices by local operations (docs/algorithms/regularize.md).
+#pragma once
+
+#include "core/model.hpp"
+
+namespace lq {
+
+struct RegularizeOptions {
+  int sweeps = 6;             // passes over the irregular vertices; a pass that
+                              // accepts no operation ends the loop early
+  double sj_floor = 0.3;      // an operation may leave a quad of its region below
+                              // this only when the region's minimum sj does not drop
+  int relax_iterations = 4;   // centre-of-neighbours moves of the region's free surface
+                              // vertices (projected onto T0) after each operation
+  int max_candidates = 8;     // operations tried per irregular vertex and sweep, best first
+};
+
+struct RegularizeReport {
+  int edges_rotated = 0;        // quad pairs re-split along another hexagon diagonal
+  int diagonals_collapsed = 0;  // quads removed by merging two opposite corners
+  int doublets_removed = 0;     // valence-2 interior vertices merged away
+  int vertices_split = 0;       // vertices of valence 5+ split in two by a new quad
+  int undone = 0;               // operations that lowered the valence deviation but failed the sj check
+  // Interior vertices (no curve, boundary or surface change at them) whose valence is not 4.
+  int irregular_before = 0, irregular_after = 0;
+  // Sum over the fans of every vertex of |faces - ideal faces| (4 for an
+  // interior vertex, the fan angle over 90 degrees at curves and boundaries).
+  int deviation_before = 0, deviation_after = 0;
+};
+
+// Lowers the valence deviation of `quads` by edge rotations, diagonal
+// collapses, doublet removals and vertex splits. Each operation is kept only
+// when it lowers the deviation of the vertices it touches and, after its
+// region's free vertices moved to the centres of their neighbours (projected
+// onto T0), the region is unfolded and its minimum sj is at least
+// min(its old minimum, sj_floor); otherwise it is undone. Curve edges are never
+// touched, curve vertices never merged away, corners and curve vertices never
+// moved. Quads and T0 share surface and curve ids. Throws InputError when a
+// face is not a quad.
+RegularizeReport regularize_quads(QuadModel& quads, const Model& t0, const RegularizeOptions& options = {});
+
+}  // namespace lq
