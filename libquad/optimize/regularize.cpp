@@ -209,16 +209,18 @@ class Regularizer {
 
   void candidates_at(VertexHandle v, std::vector<Candidate>& out) const;
   bool rotation(HalfedgeHandle shared, std::array<VertexHandle, 6>& H) const;
-  bool apply(const Candidate& c);
   // The edit machinery: replace faces, move vertices, check, keep or undo.
+  // The new faces are known by their corners: undoing a later edit renews
+  // the handles of the faces it restores.
   struct Edit {
-    std::vector<Quad> old_quads;
+    std::vector<Quad> old_quads, new_quads;
     std::vector<int> old_surfaces;
     std::map<std::pair<int, int>, int> curve_of;
-    std::vector<FaceHandle> added;
     std::vector<std::pair<VertexHandle, Vec3>> old_points;
     std::vector<std::pair<VertexHandle, int>> old_hints;
     std::vector<VertexHandle> new_vertices;
+    VertexHandle gone;  // isolated by the edit, deleted when it is kept
+    double before = 0;  // minimum sj around the touched vertices and their neighbours, before
   };
   std::pair<int, int> edge_key(HalfedgeHandle h) const {
     const int a = mesh_.from_vertex_handle(h).idx(), b = mesh_.to_vertex_handle(h).idx();
@@ -229,7 +231,16 @@ class Regularizer {
   bool replace(Edit& edit, const std::vector<FaceHandle>& old_faces, const std::vector<Quad>& new_quads);
   void move(Edit& edit, VertexHandle v, const Vec3& p);
   void undo(Edit& edit);
-  bool finish(Edit& edit, const std::set<VertexHandle>& touched, double before);
+  void undo(std::vector<Edit>& edits) {
+    for (auto it = edits.rbegin(); it != edits.rend(); ++it) undo(*it);
+  }
+  bool finish(std::vector<Edit>& edits, const std::set<VertexHandle>& touched, double before);
+  bool perform(const Candidate& c, Edit& edit, std::set<VertexHandle>& touched);
+  bool apply(const Candidate& c);
+  bool apply_pair(const Candidate& first);
+  static bool is_doublet(const Candidate& c) { return c.kind == Candidate::Collapse && c.k == 2; }
+  void count(const Candidate& c);
+  bool next_candidate(VertexHandle v, const std::set<std::array<int, 4>>& tried, int max_delta, Candidate& best) const;
   std::set<VertexHandle> region_of(const std::set<VertexHandle>& touched) const {
     std::set<VertexHandle> region = touched;
     for (VertexHandle v : touched)
@@ -356,9 +367,11 @@ bool Regularizer::replace(Edit& edit, const std::vector<FaceHandle>& old_faces, 
     for (auto h : mesh_.fh_range(f)) edit.curve_of[edge_key(h)] = quads_.curve(mesh_.edge_handle(h));
   }
   for (FaceHandle f : old_faces) mesh_.delete_face(f, false);
-  edit.added = add_quads(new_quads, std::vector<int>(new_quads.size(), surface), edit.curve_of);
   topology_changed_ = true;
-  if (!edit.added.empty()) return true;
+  if (!add_quads(new_quads, std::vector<int>(new_quads.size(), surface), edit.curve_of).empty()) {
+    edit.new_quads = new_quads;
+    return true;
+  }
   undo(edit);
   return false;
 }
@@ -372,7 +385,7 @@ void Regularizer::move(Edit& edit, VertexHandle v, const Vec3& p) {
 void Regularizer::undo(Edit& edit) {
   for (auto it = edit.old_points.rbegin(); it != edit.old_points.rend(); ++it) mesh_.set_point(it->first, it->second);
   for (auto it = edit.old_hints.rbegin(); it != edit.old_hints.rend(); ++it) hint(it->first) = it->second;
-  for (FaceHandle f : edit.added) mesh_.delete_face(f, false);
+  for (const Quad& q : edit.new_quads) mesh_.delete_face(mesh_.face_handle(mesh_.find_halfedge(q[0], q[1])), false);
   if (add_quads(edit.old_quads, edit.old_surfaces, edit.curve_of).empty())
     throw MeshingError("regularize: an undone operation could not restore its faces");
   for (VertexHandle v : edit.new_vertices) mesh_.delete_vertex(v, false);
@@ -381,7 +394,7 @@ void Regularizer::undo(Edit& edit) {
 // Relaxes the free vertices of the region (touched and their neighbours) and
 // keeps the edit when the region is unfolded and its minimum sj is at least
 // min(before, sj_floor).
-bool Regularizer::finish(Edit& edit, const std::set<VertexHandle>& touched, double before) {
+bool Regularizer::finish(std::vector<Edit>& edits, const std::set<VertexHandle>& touched, double before) {
   std::set<VertexHandle> region = region_of(touched);
   std::vector<VertexHandle> movers;
   for (VertexHandle v : region)
@@ -391,26 +404,31 @@ bool Regularizer::finish(Edit& edit, const std::set<VertexHandle>& touched, doub
       Vec3 centre(0, 0, 0);
       int neighbours = 0;
       for (auto w : mesh_.vv_range(v)) centre += mesh_.point(w), ++neighbours;
-      move(edit, v, centre / neighbours);
+      move(edits.back(), v, centre / neighbours);
     }
   const double after = min_sj(faces_around(region));
-  if (after > 0 && after >= std::min(before, options_.sj_floor)) return true;
-  undo(edit);
+  if (after > 0 && after >= std::min(before, options_.sj_floor)) {
+    for (const Edit& edit : edits)
+      if (edit.gone.is_valid()) mesh_.delete_vertex(edit.gone, false);
+    return true;
+  }
+  undo(edits);
   ++report_.undone;
   return false;
 }
 
-bool Regularizer::apply(const Candidate& c) {
-  Edit edit;
-  std::set<VertexHandle> touched;
+// Applies c's change of topology (and the collapse's first placement),
+// adding the vertices it touches; false, with nothing changed, when c does not fit.
+bool Regularizer::perform(const Candidate& c, Edit& edit, std::set<VertexHandle>& touched) {
   std::vector<FaceHandle> old_faces;
   std::vector<Quad> new_quads;
-  VertexHandle gone;
+  std::set<VertexHandle> mine;
+  VertexHandle& gone = edit.gone;
   switch (c.kind) {
     case Candidate::Rotate: {
       std::array<VertexHandle, 6> H;
       rotation(c.h, H);
-      touched.insert(H.begin(), H.end());
+      mine.insert(H.begin(), H.end());
       old_faces = {mesh_.face_handle(c.h), mesh_.opposite_face_handle(c.h)};
       auto quad_from = [&](int s) { return Quad{H[s % 6], H[(s + 1) % 6], H[(s + 2) % 6], H[(s + 3) % 6]}; };
       new_quads = {quad_from(c.k), quad_from(c.k + 3)};
@@ -424,8 +442,8 @@ bool Regularizer::apply(const Candidate& c) {
       for (auto w : mesh_.vv_range(gone))
         if (w != q[(c.gone + 1) % 4] && w != q[(c.gone + 3) % 4] && mesh_.find_halfedge(kept, w).is_valid())
           return false;
-      touched.insert(q.begin(), q.end());
-      for (auto w : mesh_.vv_range(gone)) touched.insert(w);
+      mine.insert(q.begin(), q.end());
+      for (auto w : mesh_.vv_range(gone)) mine.insert(w);
       old_faces.push_back(c.f);
       for (auto g : mesh_.vf_range(gone)) {
         if (g == c.f) continue;
@@ -460,23 +478,82 @@ bool Regularizer::apply(const Candidate& c) {
       }
       // The first fan face holds v -> b, so the new quad runs b -> v1.
       new_quads.push_back(Quad{b, v1, d, v});
-      touched = {v, v1, b, d};
-      for (auto w : mesh_.vv_range(v)) touched.insert(w);
+      mine = {v, b, d};
+      for (auto w : mesh_.vv_range(v)) mine.insert(w);
       break;
     }
   }
-  std::set<VertexHandle> before_region = region_of(touched);
-  touched.erase(gone);
-  const double before = min_sj(faces_around(before_region));
+  edit.before = min_sj(faces_around(region_of(mine)));
   if (!replace(edit, old_faces, new_quads)) return false;
+  touched.insert(mine.begin(), mine.end());
+  touched.insert(edit.new_vertices.begin(), edit.new_vertices.end());
+  touched.erase(gone);
   if (c.kind == Candidate::Collapse) {
-    const Quad q = edit.old_quads.front();
-    const VertexHandle kept = q[(c.gone + 2) % 4];
+    const VertexHandle kept = edit.old_quads.front()[(c.gone + 2) % 4];
     if (free(kept)) move(edit, kept, (mesh_.point(kept) + mesh_.point(gone)) / 2);
   }
-  if (!finish(edit, touched, before)) return false;
-  if (gone.is_valid()) mesh_.delete_vertex(gone, false);
   return true;
+}
+
+bool Regularizer::apply(const Candidate& c) {
+  std::vector<Edit> edits(1);
+  std::set<VertexHandle> touched;
+  if (!perform(c, edits[0], touched)) return false;
+  return finish(edits, touched, edits[0].before);
+}
+
+// A deviation-neutral operation followed by the best one it enables among the
+// vertices it touched, kept when together they lower the deviation. The
+// minimum sj before is the first one's: taken over a subset of the pair's
+// region, it makes the check, if anything, stricter.
+bool Regularizer::apply_pair(const Candidate& first) {
+  std::vector<Edit> edits(1);
+  std::set<VertexHandle> touched;
+  if (!perform(first, edits[0], touched)) return false;
+  std::vector<Candidate> next;
+  for (VertexHandle v : touched)
+    if (!mesh_.is_isolated(v)) candidates_at(v, next);
+  const Candidate* best = nullptr;
+  for (const Candidate& c : next)
+    if (!best || c.delta < best->delta) best = &c;
+  if (best && first.delta + best->delta < 0) {
+    edits.emplace_back();
+    if (perform(*best, edits[1], touched)) {
+      if (!finish(edits, touched, edits[0].before)) return false;
+      count(first);
+      count(*best);
+      ++report_.pairs;
+      return true;
+    }
+    edits.pop_back();
+  }
+  undo(edits);
+  return false;
+}
+
+void Regularizer::count(const Candidate& c) {
+  switch (c.kind) {
+    case Candidate::Rotate: ++report_.edges_rotated; break;
+    case Candidate::Collapse: ++(is_doublet(c) ? report_.doublets_removed : report_.diagonals_collapsed); break;
+    case Candidate::Split: ++report_.vertices_split; break;
+  }
+}
+
+// The best untried candidate at v whose deviation change is at most max_delta
+// (0 for a doublet when max_delta is -1), or none. A failed operation is
+// undone with new faces: the candidates are listed again after it, and the
+// ones tried are known by their vertices.
+bool Regularizer::next_candidate(VertexHandle v, const std::set<std::array<int, 4>>& tried, int max_delta,
+                                 Candidate& best) const {
+  if (mesh_.status(v).deleted() || !irregular(v)) return false;
+  std::vector<Candidate> candidates;
+  candidates_at(v, candidates);
+  bool found = false;
+  for (const Candidate& c : candidates) {
+    const int allowed = max_delta < 0 && is_doublet(c) ? 0 : max_delta;
+    if (c.delta <= allowed && !tried.count(c.key) && (!found || c.delta < best.delta)) best = c, found = true;
+  }
+  return found;
 }
 
 int Regularizer::sweep() {
@@ -485,29 +562,18 @@ int Regularizer::sweep() {
     if (irregular(v)) targets.push_back(v);
   int accepted = 0;
   for (VertexHandle v : targets) {
-    // A failed operation is undone with new faces: the candidates are listed
-    // again after it, and the ones tried are known by their vertices.
     std::set<std::array<int, 4>> tried;
-    while (static_cast<int>(tried.size()) < options_.max_candidates) {
-      if (mesh_.status(v).deleted() || !irregular(v)) break;
-      std::vector<Candidate> candidates;
-      candidates_at(v, candidates);
-      const Candidate* best = nullptr;
-      for (const Candidate& c : candidates)
-        if (!tried.count(c.key) && (!best || c.delta < best->delta)) best = &c;
-      // A doublet goes even when its two neighbours leave 4 for 3.
-      const bool doublet = best && best->kind == Candidate::Collapse && best->k == 2;
-      if (!best || best->delta > (doublet ? 0 : -1)) break;
-      tried.insert(best->key);
-      if (!apply(*best)) continue;
-      ++accepted;
-      switch (best->kind) {
-        case Candidate::Rotate: ++report_.edges_rotated; break;
-        case Candidate::Collapse: ++(doublet ? report_.doublets_removed : report_.diagonals_collapsed); break;
-        case Candidate::Split: ++report_.vertices_split; break;
-      }
-      break;
+    Candidate c(Candidate::Rotate);
+    bool done = false;
+    for (int n = 0; !done && n < options_.max_candidates && next_candidate(v, tried, -1, c); ++n) {
+      tried.insert(c.key);
+      if ((done = apply(c))) count(c);
     }
+    for (int n = 0; !done && options_.lookahead && n < options_.max_candidates && next_candidate(v, tried, 0, c); ++n) {
+      tried.insert(c.key);
+      done = apply_pair(c);
+    }
+    accepted += done;
   }
   return accepted;
 }

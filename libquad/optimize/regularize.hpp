@@ -14,6 +14,8 @@ struct RegularizeOptions {
   int relax_iterations = 4;   // centre-of-neighbours moves of the region's free surface
                               // vertices (projected onto T0) after each operation
   int max_candidates = 8;     // operations tried per irregular vertex and sweep, best first
+  bool lookahead = true;      // where no single operation helps, pairs: a deviation-neutral
+                              // operation, then the best one it enables at the vertices it touched
 };
 
 struct RegularizeReport {
@@ -21,6 +23,7 @@ struct RegularizeReport {
   int diagonals_collapsed = 0;  // quads removed by merging two opposite corners
   int doublets_removed = 0;     // valence-2 interior vertices merged away
   int vertices_split = 0;       // vertices of valence 5+ split in two by a new quad
+  int pairs = 0;                // lookahead pairs kept (their operations are counted above too)
   int undone = 0;               // operations that lowered the valence deviation but failed the sj check
   // Interior vertices (no curve, boundary or surface change at them) whose valence is not 4.
   int irregular_before = 0, irregular_after = 0;
