@@ -120,10 +120,20 @@ class Smoother {
   }
 
  private:
+  // The corners of f, as fv_range gives them. The walk is bounded: a face
+  // that is not a quad (a repair broke the mesh) throws instead of overflowing.
   Quad quad(FaceHandle f) const {
     Quad q;
-    int i = 0;
-    for (auto v : mesh_.fv_range(f)) q[i++] = v;
+    const HalfedgeHandle first = mesh_.halfedge_handle(f);
+    int sides = 0;
+    bool closed = false;
+    if (!mesh_.status(f).deleted())
+      for (HalfedgeHandle h = first; !closed && sides < 4 && mesh_.face_handle(h) == f; closed = h == first) {
+        q[sides++] = mesh_.to_vertex_handle(h);
+        h = mesh_.next_halfedge_handle(h);
+      }
+    if (!closed || sides != 4)
+      throw MeshingError("smooth: face " + std::to_string(f.idx()) + " is not a quad after a local repair");
     return q;
   }
   double face_sj(FaceHandle f) {
@@ -312,7 +322,14 @@ class Smoother {
   bool try_hexagon_fix(VertexHandle v, HalfedgeHandle shared, bool invalid_only);
   bool try_inner_quad_split(FaceHandle f);
   bool try_rotate_edge(HalfedgeHandle shared);
-  bool try_diagonal_collapse(FaceHandle f, int gone_corner);
+  bool try_diagonal_collapse(FaceHandle f, VertexHandle gone);
+  // The face of the halfedge a->b, invalid when there is none: a repair that
+  // is undone rebuilds its faces under new handles, the same quads in the same
+  // orientation, so callers that try again find their face by two corners.
+  FaceHandle face_from(VertexHandle a, VertexHandle b) const {
+    const HalfedgeHandle h = mesh_.find_halfedge(a, b);
+    return h.is_valid() ? mesh_.face_handle(h) : FaceHandle();
+  }
   // Whether v can lose one edge: an interior vertex must keep three (two would
   // be a doublet), one on a curve or boundary two.
   bool keeps_enough_edges(VertexHandle v) const {
@@ -812,9 +829,10 @@ void Smoother::jump_out_of_tangles() {
 // where it is when it cannot move, else takes the best of its place, gone's
 // and their midpoint, and is optimised from there. Undone unless the faces
 // around the merged vertex are less tangled than those of the two corners were.
-bool Smoother::try_diagonal_collapse(FaceHandle f, int gone_corner) {
+bool Smoother::try_diagonal_collapse(FaceHandle f, VertexHandle gone) {
   const Quad q = quad(f);
-  const VertexHandle gone = q[gone_corner], kept = q[(gone_corner + 2) % 4];
+  const int gone_corner = static_cast<int>(std::find(q.begin(), q.end(), gone) - q.begin());
+  const VertexHandle kept = q[(gone_corner + 2) % 4];
   const VertexHandle side_a = q[(gone_corner + 1) % 4], side_b = q[(gone_corner + 3) % 4];
   if (mobility(gone).freedom != Freedom::Surface || quads_.has_copies(kept)) return false;
   // The side corners keep one edge of the two they had to the diagonal.
@@ -894,11 +912,14 @@ void Smoother::collapse_low_quads() {
                                   (mesh_.point(q[1]) - mesh_.point(q[3])).sqrnorm()
                               ? 0
                               : 1;
-      for (int gone : {shorter, shorter + 2, 1 - shorter, 3 - shorter})
-        if (try_diagonal_collapse(f, gone)) {
+      for (int gone : {shorter, shorter + 2, 1 - shorter, 3 - shorter}) {
+        const FaceHandle current = face_from(q[0], q[1]);
+        if (!current.is_valid()) break;
+        if (try_diagonal_collapse(current, q[gone])) {
           ++collapsed;
           break;
         }
+      }
     }
     report_.diagonals_collapsed += collapsed;
     if (collapsed == 0) return;
@@ -944,7 +965,7 @@ bool Smoother::try_rotate_edge(HalfedgeHandle shared) {
   return true;
 }
 
-// Edge rotations at every quad still below sj_floor, a bounded number of sweeps.
+// Edge rotations at every quad still inverted (sj <= 0), a bounded number of sweeps.
 void Smoother::rotate_edges() {
   update_reference_normals();
   for (int round = 0; round < options_.untangle_rounds; ++round) {
@@ -954,13 +975,15 @@ void Smoother::rotate_edges() {
     int rotated = 0;
     for (FaceHandle f : low) {
       if (mesh_.status(f).deleted() || face_sj(f) > 0) continue;
-      std::vector<HalfedgeHandle> sides;
-      for (auto h : mesh_.fh_range(f)) sides.push_back(h);
-      for (HalfedgeHandle h : sides)
-        if (try_rotate_edge(h)) {
+      // Sides by their corners: a rotation that does not fit rebuilds the pair.
+      const Quad q = quad(f);
+      for (int k = 0; k < 4; ++k) {
+        const HalfedgeHandle h = mesh_.find_halfedge(q[k], q[(k + 1) % 4]);
+        if (h.is_valid() && try_rotate_edge(h)) {
           ++rotated;
           break;
         }
+      }
     }
     report_.edges_rotated += rotated;
     if (rotated == 0) return;
