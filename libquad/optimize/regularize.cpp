@@ -26,8 +26,9 @@ using Quad = std::array<VertexHandle, 4>;
 struct Fan {
   int faces = 0;
   int ideal = 4;
-  // The deviation change when the fan gains `change` faces.
-  int delta(int change) const { return std::abs(faces + change - ideal) - std::abs(faces - ideal); }
+  int weight = 1;  // of its deviation in the ranking of operations
+  // The weighted deviation change when the fan gains `change` faces.
+  int delta(int change) const { return weight * (std::abs(faces + change - ideal) - std::abs(faces - ideal)); }
 };
 
 // A candidate operation: its deviation change and how to apply it.
@@ -51,8 +52,11 @@ class Regularizer {
       if (mesh_.valence(f) != 4)
         throw InputError("regularize: face " + std::to_string(f.idx()) + " has " +
                          std::to_string(mesh_.valence(f)) + " sides; the input must be all-quad");
+    mark_creases();
+    mark_interior();
     orient_surfaces();
   }
+  ~Regularizer() { mesh_.remove_property(crease_); }
 
   // One pass over the irregular vertices; returns the operations accepted.
   int sweep();
@@ -95,13 +99,20 @@ class Regularizer {
   bool cuts(HalfedgeHandle h) const {
     const EdgeHandle e = mesh_.edge_handle(h);
     if (mesh_.is_boundary(e) || quads_.is_curve(e)) return true;
+    if (mesh_.property(crease_, e)) return true;
     return quads_.surface(mesh_.face_handle(h)) != quads_.surface(mesh_.opposite_face_handle(h));
   }
-  bool interior(VertexHandle v) const {
-    if (quads_.has_copies(v) || mesh_.is_boundary(v)) return false;
-    for (auto h : mesh_.voh_range(v))
-      if (cuts(h)) return false;
-    return true;
+  // No operation adds or removes a cut at a vertex (their edges join vertices
+  // without cuts), so whether a vertex is interior is decided once; a split's
+  // new vertex is interior like the vertex it comes from.
+  bool interior(VertexHandle v) const { return interior_[v.idx()]; }
+  void mark_interior() {
+    interior_.assign(mesh_.n_vertices(), 0);
+    for (auto v : mesh_.vertices()) {
+      bool inside = !quads_.has_copies(v) && !mesh_.is_boundary(v);
+      for (auto h : mesh_.voh_range(v)) inside = inside && !cuts(h);
+      interior_[v.idx()] = inside;
+    }
   }
   // Interior and on a surface T0 has: the vertices that relax and may go.
   bool free(VertexHandle v) const {
@@ -122,7 +133,7 @@ class Regularizer {
   }
   // The fan of v that holds its face f: walked both ways from f up to a cut.
   Fan fan(VertexHandle v, FaceHandle f) const {
-    if (interior(v)) return {static_cast<int>(mesh_.valence(v)), 4};
+    if (interior(v)) return {static_cast<int>(mesh_.valence(v)), 4, options_.interior_weight};
     const HalfedgeHandle start = outgoing(v, f);
     Fan result;
     double angle = 0;
@@ -161,20 +172,42 @@ class Regularizer {
     return false;
   }
 
-  // Orientation: the T0 normal at the face centroid, turned by its surface's sign.
+  // Orientation: the T0 normal at the face centroid, turned by its surface's
+  // sign; kept per face until its centroid moves.
   Vec3 reference_normal(FaceHandle f) {
     const int surface = quads_.surface(f);
     if (!projector_.has_surface(surface)) return Vec3(0, 0, 0);
-    if (f.idx() >= static_cast<int>(face_hints_.size())) face_hints_.resize(mesh_.n_faces(), -1);
     Vec3 c(0, 0, 0);
     for (auto v : mesh_.fv_range(f)) c += mesh_.point(v);
-    projector_.onto_surface(c / 4, surface, face_hints_[f.idx()]);
+    c /= 4;
+    FaceT0& t = face_t0(f);
+    if (t.known && t.centroid == c) return t.normal;
+    projector_.onto_surface(c, surface, t.triangle);
     auto it = orientation_.find(surface);
-    return projector_.triangle_normal(face_hints_[f.idx()]) * (it == orientation_.end() ? 1.0 : it->second);
+    t.known = true;
+    t.centroid = c;
+    t.normal = projector_.triangle_normal(t.triangle) * (it == orientation_.end() ? 1.0 : it->second);
+    return t.normal;
   }
   Vec3 principal_normal(const Quad& q) const {
     const Vec3 p[4] = {mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3])};
     return OpenMesh::cross((p[1] - p[0]) + (p[2] - p[3]), (p[2] - p[1]) + (p[3] - p[0]));
+  }
+  // Creases are judged once, on the input: the operations never create one
+  // (their new edges join vertices without a cut), and moves must not make one.
+  void mark_creases() {
+    mesh_.add_property(crease_);
+    const double cos_feature = std::cos(options_.feature_angle * M_PI / 180);
+    for (auto e : mesh_.edges()) {
+      bool crease = false;
+      if (options_.feature_angle < 180 && !mesh_.is_boundary(e)) {
+        const HalfedgeHandle h = mesh_.halfedge_handle(e, 0);
+        const Vec3 nf = principal_normal(quad(mesh_.face_handle(h))),
+                   ng = principal_normal(quad(mesh_.opposite_face_handle(h)));
+        crease = OpenMesh::dot(nf, ng) < cos_feature * nf.norm() * ng.norm();
+      }
+      mesh_.property(crease_, e) = crease;
+    }
   }
   // T0 and the quads may be wound oppositely: each surface takes the majority
   // orientation of its quads against T0.
@@ -202,6 +235,16 @@ class Regularizer {
         for (auto f : mesh_.vf_range(v)) faces.insert(f);
     return faces;
   }
+  // The T0 triangle nearest a face's centroid (a search hint) and its normal there.
+  struct FaceT0 {
+    int triangle = -1;
+    bool known = false;  // normal is the one at centroid
+    Vec3 centroid, normal;
+  };
+  FaceT0& face_t0(FaceHandle f) {
+    if (f.idx() >= static_cast<int>(face_t0_.size())) face_t0_.resize(mesh_.n_faces());
+    return face_t0_[f.idx()];
+  }
   int& hint(VertexHandle v) {
     if (v.idx() >= static_cast<int>(hints_.size())) hints_.resize(mesh_.n_vertices(), -1);
     return hints_[v.idx()];
@@ -210,24 +253,29 @@ class Regularizer {
   void candidates_at(VertexHandle v, std::vector<Candidate>& out) const;
   bool rotation(HalfedgeHandle shared, std::array<VertexHandle, 6>& H) const;
   // The edit machinery: replace faces, move vertices, check, keep or undo.
+  struct EdgeMarks {
+    int curve = kNone;
+    bool crease = false;
+  };
   // The new faces are known by their corners: undoing a later edit renews
   // the handles of the faces it restores.
   struct Edit {
     std::vector<Quad> old_quads, new_quads;
     std::vector<int> old_surfaces;
-    std::map<std::pair<int, int>, int> curve_of;
+    std::map<std::pair<int, int>, EdgeMarks> marks;
     std::vector<std::pair<VertexHandle, Vec3>> old_points;
     std::vector<std::pair<VertexHandle, int>> old_hints;
     std::vector<VertexHandle> new_vertices;
     VertexHandle gone;  // isolated by the edit, deleted when it is kept
+    int seed = -1;      // T0 triangle hint of the first replaced face
     double before = 0;  // minimum sj around the touched vertices and their neighbours, before
   };
   std::pair<int, int> edge_key(HalfedgeHandle h) const {
     const int a = mesh_.from_vertex_handle(h).idx(), b = mesh_.to_vertex_handle(h).idx();
     return {std::min(a, b), std::max(a, b)};
   }
-  std::vector<FaceHandle> add_quads(const std::vector<Quad>& quads, const std::vector<int>& surfaces,
-                                    const std::map<std::pair<int, int>, int>& curve_of);
+  std::vector<FaceHandle> add_quads(const std::vector<Quad>& quads, const std::vector<int>& surfaces, int seed,
+                                    const std::map<std::pair<int, int>, EdgeMarks>& marks);
   bool replace(Edit& edit, const std::vector<FaceHandle>& old_faces, const std::vector<Quad>& new_quads);
   void move(Edit& edit, VertexHandle v, const Vec3& p);
   void undo(Edit& edit);
@@ -254,8 +302,10 @@ class Regularizer {
   const RegularizeOptions& options_;
   RegularizeReport& report_;
   std::vector<int> hints_;       // per vertex: t0 triangle of its last projection
-  std::vector<int> face_hints_;  // per face: t0 triangle nearest its centroid
+  std::vector<FaceT0> face_t0_;  // per face
   std::map<int, double> orientation_;  // per surface: +1 or -1
+  std::vector<char> interior_;           // per vertex, see interior()
+  OpenMesh::EPropHandleT<bool> crease_;  // edges sharper than feature_angle at the start
   bool topology_changed_ = false;
 };
 
@@ -310,7 +360,7 @@ void Regularizer::candidates_at(VertexHandle v, std::vector<Candidate>& out) con
       c.gone = i;
       c.k = gone_valence;
       c.key = {Candidate::Collapse, gone.idx(), kept.idx(), 0};
-      c.delta = -std::abs(gone_valence - 4) + fan(kept, f).delta(gone_valence - 2) + fan(b, f).delta(-1) +
+      c.delta = -options_.interior_weight * std::abs(gone_valence - 4) + fan(kept, f).delta(gone_valence - 2) + fan(b, f).delta(-1) +
                 fan(d, f).delta(-1);
       out.push_back(c);
     }
@@ -328,15 +378,17 @@ void Regularizer::candidates_at(VertexHandle v, std::vector<Candidate>& out) con
         c.h = h[i];
         c.k = m;
         c.key = {Candidate::Split, v.idx(), b.idx(), d.idx()};
-        c.delta = std::abs(m + 1 - 4) + std::abs(n - m + 1 - 4) - std::abs(n - 4) +
+        c.delta = options_.interior_weight * (std::abs(m + 1 - 4) + std::abs(n - m + 1 - 4) - std::abs(n - 4)) +
                   fan(b, mesh_.face_handle(h[i])).delta(1) + fan(d, mesh_.face_handle(h[j])).delta(1);
         out.push_back(c);
       }
   }
 }
 
-std::vector<FaceHandle> Regularizer::add_quads(const std::vector<Quad>& quads, const std::vector<int>& surfaces,
-                                               const std::map<std::pair<int, int>, int>& curve_of) {
+// New faces take their edges' marks from `marks` (none for new edges) and
+// start their T0 searches at the triangle `seed`, one of a face they replace.
+std::vector<FaceHandle> Regularizer::add_quads(const std::vector<Quad>& quads, const std::vector<int>& surfaces, int seed,
+                                               const std::map<std::pair<int, int>, EdgeMarks>& marks) {
   std::vector<FaceHandle> added;
   for (const Quad& q : quads) {
     const FaceHandle f = mesh_.add_face(std::vector<VertexHandle>(q.begin(), q.end()));
@@ -348,9 +400,13 @@ std::vector<FaceHandle> Regularizer::add_quads(const std::vector<Quad>& quads, c
   }
   for (std::size_t i = 0; i < added.size(); ++i) {
     mesh_.property(quads_.f_surface, added[i]) = surfaces[i];
+    face_t0(added[i]) = FaceT0();
+    face_t0(added[i]).triangle = seed;
     for (auto h : mesh_.fh_range(added[i])) {
-      auto it = curve_of.find(edge_key(h));
-      mesh_.property(quads_.e_curve, mesh_.edge_handle(h)) = it == curve_of.end() ? kNone : it->second;
+      const EdgeHandle e = mesh_.edge_handle(h);
+      auto it = marks.find(edge_key(h));
+      mesh_.property(quads_.e_curve, e) = it == marks.end() ? kNone : it->second.curve;
+      mesh_.property(crease_, e) = it != marks.end() && it->second.crease;
     }
   }
   return added;
@@ -364,11 +420,13 @@ bool Regularizer::replace(Edit& edit, const std::vector<FaceHandle>& old_faces, 
   for (FaceHandle f : old_faces) {
     edit.old_quads.push_back(quad(f));
     edit.old_surfaces.push_back(quads_.surface(f));
-    for (auto h : mesh_.fh_range(f)) edit.curve_of[edge_key(h)] = quads_.curve(mesh_.edge_handle(h));
+    for (auto h : mesh_.fh_range(f))
+      edit.marks[edge_key(h)] = {quads_.curve(mesh_.edge_handle(h)), mesh_.property(crease_, mesh_.edge_handle(h))};
   }
   for (FaceHandle f : old_faces) mesh_.delete_face(f, false);
   topology_changed_ = true;
-  if (!add_quads(new_quads, std::vector<int>(new_quads.size(), surface), edit.curve_of).empty()) {
+  edit.seed = face_t0(old_faces.front()).triangle;
+  if (!add_quads(new_quads, std::vector<int>(new_quads.size(), surface), edit.seed, edit.marks).empty()) {
     edit.new_quads = new_quads;
     return true;
   }
@@ -386,7 +444,7 @@ void Regularizer::undo(Edit& edit) {
   for (auto it = edit.old_points.rbegin(); it != edit.old_points.rend(); ++it) mesh_.set_point(it->first, it->second);
   for (auto it = edit.old_hints.rbegin(); it != edit.old_hints.rend(); ++it) hint(it->first) = it->second;
   for (const Quad& q : edit.new_quads) mesh_.delete_face(mesh_.face_handle(mesh_.find_halfedge(q[0], q[1])), false);
-  if (add_quads(edit.old_quads, edit.old_surfaces, edit.curve_of).empty())
+  if (add_quads(edit.old_quads, edit.old_surfaces, edit.seed, edit.marks).empty())
     throw MeshingError("regularize: an undone operation could not restore its faces");
   for (VertexHandle v : edit.new_vertices) mesh_.delete_vertex(v, false);
 }
@@ -466,6 +524,7 @@ bool Regularizer::perform(const Candidate& c, Edit& edit, std::set<VertexHandle>
       for (int i = 1; i < c.k; ++i) inner += mesh_.point(mesh_.to_vertex_handle(h[i]));
       inner /= c.k - 1;
       const VertexHandle v1 = quads_.add_vertex((2 * mesh_.point(v) + inner) / 3);
+      interior_.resize(mesh_.n_vertices(), 1);
       edit.new_vertices.push_back(v1);
       if (quads_.label(v) != kNone) quads_.set_label(v1, quads_.label(v));
       hint(v1) = hint(v);
@@ -512,7 +571,7 @@ bool Regularizer::apply_pair(const Candidate& first) {
   if (!perform(first, edits[0], touched)) return false;
   std::vector<Candidate> next;
   for (VertexHandle v : touched)
-    if (!mesh_.is_isolated(v)) candidates_at(v, next);
+    if (irregular(v)) candidates_at(v, next);  // an improving operation changes an irregular fan
   const Candidate* best = nullptr;
   for (const Candidate& c : next)
     if (!best || c.delta < best->delta) best = &c;
