@@ -194,7 +194,8 @@ std::string quality_json_fields(const QualityReport& r) {
       << ", \"sj_p01\": " << json_number(r.sj_p01) << ", \"inverted\": " << r.inverted
       << ", \"irregular_interior\": " << r.irregular_interior
       << ", \"irregular_boundary\": " << r.irregular_boundary
-      << ", \"hausdorff_rel\": " << json_number(r.hausdorff_rel);
+      << ", \"hausdorff_rel\": " << json_number(r.hausdorff_rel)
+      << ", \"interior_vertices\": " << r.interior_vertices();
   return out.str();
 }
 

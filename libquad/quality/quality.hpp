@@ -96,6 +96,11 @@ struct QualityReport {
   std::map<int, int> valence_interior;  // edge valence -> interior vertex copies
   std::map<int, int> valence_boundary;  // edge valence -> other vertex copies
   int irregular_interior = 0, irregular_boundary = 0;
+  int interior_vertices() const {
+    int n = 0;
+    for (const auto& [valence, copies] : valence_interior) n += copies;
+    return n;
+  }
 
   int nonmanifold_edges = 0;
   std::vector<SurfaceTopology> surfaces;
@@ -112,7 +117,8 @@ QualityReport measure_quality(const QuadModel& model, const Model& reference,
 // The members of the stats "quality" object, without braces, in DESIGN.md's
 // key order: "sj_min": .., "sj_mean": .., "sj_p01": .., "inverted": ..,
 // "irregular_interior": .., "irregular_boundary": .., "hausdorff_rel": ..
-// (undefined values are null).
+// (undefined values are null), then "interior_vertices" (the count the
+// irregular share is taken of).
 std::string quality_json_fields(const QualityReport& report);
 // The whole report as one JSON object: {"mesh": {..}, "quality": {..},
 // "valence": {..}, "surfaces": [..]}.
