@@ -294,6 +294,26 @@ TEST_CASE("quadmesh --optimize levels", "[e2e][optimize]") {
   CHECK(shell(bin + "/quadmesh " + model + " --optimize 3 -o " + dir + "/x.obj 2>/dev/null") == 2);
 }
 
+TEST_CASE("scripts/batch meshes a folder into one CSV row per model", "[e2e][batch]") {
+  const std::string dir = temp_dir();
+  REQUIRE(shell("mkdir " + dir + "/in && cp " LQ_SOURCE_DIR "/models/two_blocks.msh " + dir + "/in/") == 0);
+  std::ofstream(dir + "/in/flat.obj") << "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n";
+  REQUIRE(shell("LQ_BIN=" LQ_BIN_DIR " LQ_JOBS=2 " LQ_SOURCE_DIR "/scripts/batch " + dir + "/in " + dir +
+                "/out --size-rel 0.05 > " + dir + "/summary.txt") == 0);
+  std::istringstream csv(slurp(dir + "/out/batch.csv"));
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(csv, line);) rows.push_back(line);
+  REQUIRE(rows.size() == 3);  // the header, then the models in name order
+  CHECK(rows[1].rfind("flat.obj,3,", 0) == 0);
+  CHECK(rows[2].rfind("two_blocks.msh,0,", 0) == 0);
+  const QuadModel quads = read_model<PolyMesh>(dir + "/out/two_blocks.obj");
+  CHECK(measure_quality(quads).all_quad());
+  CHECK(measure_quality(quads).inverted == 0);
+  const std::string summary = slurp(dir + "/summary.txt");
+  CHECK(summary.find("2 models, 1 meshed, 1 all-quad with no inverted quad") != std::string::npos);
+  CHECK(summary.find("flat.obj(3)") != std::string::npos);
+}
+
 TEST_CASE("bad input: exit 3, one line, no output left behind", "[e2e][bad]") {
   const std::string dir = temp_dir();
   const std::string bin = LQ_BIN_DIR;
