@@ -85,6 +85,10 @@ foreach(source ${tool_sources})
   target_link_libraries(${tool} PRIVATE lq_pipeline)
 endforeach()
 
+# The driver of the stress suite (bench/stress).
+add_executable(lq-stress bench/stress.cpp)
+target_link_libraries(lq-stress PRIVATE lq_pipeline)
+
 if(LQ_FUZZ)
   add_subdirectory(test/fuzz)
 endif()

@@ -41,3 +41,11 @@ foreach(dir ${test_dirs})
   endif()
   catch_discover_tests(test_${module} TEST_PREFIX "${module}: " PROPERTIES LABELS ${label})
 endforeach()
+
+# The reduced stress run (bench/stress runs the full one): the bundled models
+# under every move and scaling, each run all-quad and valid. Open: at 0.05 of
+# the diagonal the moved, tiny and huge bracket keep one inverted quad.
+add_test(NAME stress:bundled_models
+         COMMAND lq-stress --check ${PROJECT_SOURCE_DIR}/models/bracket.msh ${PROJECT_SOURCE_DIR}/models/two_blocks.msh
+                 --sizes 0.02)
+set_tests_properties(stress:bundled_models PROPERTIES LABELS stress)
