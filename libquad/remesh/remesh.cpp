@@ -34,6 +34,14 @@ double pairing_cost(const std::array<Vec3, 3>& p, const std::array<int, 3>& labe
   return 0;  // unreachable with two labels
 }
 
+// Whether a triangle has an angle within 90 +- 15 degrees.
+bool has_right_angle(const std::array<Vec3, 3>& p) {
+  constexpr double kTolerance = 15 * kDegree;
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(angle_at(p[i], p[(i + 1) % 3], p[(i + 2) % 3]) - M_PI / 2) <= kTolerance) return true;
+  return false;
+}
+
 // How far the opposite angles of edge (a, b) sum beyond 180 degrees, with c
 // and d its opposite vertices: positive for an edge that is not Delaunay.
 double delaunay_excess(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
@@ -62,12 +70,17 @@ class Remesher {
     diagonal_ = mesh_.n_vertices() ? (hi - lo).norm() : 0;
     t0_corners_.resize(mesh_.n_faces());
     t0_normals_.resize(mesh_.n_faces());
+    t0_centre_.resize(mesh_.n_faces());
+    t0_radius_.resize(mesh_.n_faces());
     for (auto f : mesh_.faces()) {
       mesh_.property(face_t0_, f) = f.idx();
       int k = 0;
       for (auto u : mesh_.fv_range(f)) t0_corners_[f.idx()][k++] = mesh_.point(u);
       const auto& c = t0_corners_[f.idx()];
       t0_normals_[f.idx()] = ((c[1] - c[0]) % (c[2] - c[0])).normalize_cond();
+      const Vec3 centre = (c[0] + c[1] + c[2]) / 3;
+      t0_centre_[f.idx()] = centre;
+      t0_radius_[f.idx()] = std::max({(c[0] - centre).norm(), (c[1] - centre).norm(), (c[2] - centre).norm()});
     }
     reference_ = [this](FaceHandle f) { return t0_normals_[mesh_.property(face_t0_, f)]; };
     t0_adjacent_.resize(mesh_.n_faces());
@@ -135,6 +148,14 @@ class Remesher {
     return (closest_point_on_triangle(p, c[0], c[1], c[2]) - p).norm();
   }
 
+  // Whether T0 face `face` may lie nearer to p than `bound`: outside its
+  // bounding sphere by `bound` or more, it cannot (a test far cheaper than
+  // the closest point).
+  bool may_be_nearer(const Vec3& p, int face, double bound) const {
+    const double reach = bound + t0_radius_[face];
+    return (p - t0_centre_[face]).sqrnorm() < reach * reach;
+  }
+
   struct T0Hit {
     int face = -1;
     double distance = std::numeric_limits<double>::infinity();
@@ -148,14 +169,14 @@ class Remesher {
     T0Hit hit;
     for (VertexHandle u : from) {
       const int f = mesh_.property(vertex_t0_, u);
-      if (f < 0) continue;
+      if (f < 0 || f == hit.face || !may_be_nearer(p, f, hit.distance)) continue;
       const double d = t0_face_distance(p, f);
       if (d < hit.distance) hit = {f, d};
     }
     for (int step = 0; step < kMaxSteps && hit.face >= 0; ++step) {
       int next = -1;
       for (int g : t0_adjacent_[hit.face]) {
-        if (g < 0) continue;
+        if (g < 0 || !may_be_nearer(p, g, hit.distance)) continue;
         const double d = t0_face_distance(p, g);
         if (d < hit.distance) hit.distance = d, next = g;
       }
@@ -667,8 +688,30 @@ class Remesher {
     });
   }
 
+  // The gain in right-angled triangles (an angle within 90 +- 15 degrees, the
+  // issue's measure of T1) of swapping e where both diagonals of the pair's
+  // quad join same-label vertices (labels x y x y around it), else none:
+  // pairing removes either diagonal and makes the same quad, so such a swap
+  // changes T1 only, never the quads. Not next to a curve: there pairing
+  // splits a fan whose one interior edge would make a flat quad, and the
+  // diagonal decides whether a fan has one.
+  double diagonal_gain(EdgeHandle e) const {
+    const auto [a, b, c, d] = swap_quad(e);
+    const int la = model_.label(a), lc = model_.label(c);
+    if (la != model_.label(b) || lc != model_.label(d) || la == lc) return 0;
+    for (VertexHandle v : {a, b, c, d})
+      if (vertex_role(model_, v) != VertexRole::surface) return 0;
+    const auto right = [&](VertexHandle x, VertexHandle y, VertexHandle z) {
+      return has_right_angle({mesh_.point(x), mesh_.point(y), mesh_.point(z)}) ? 1.0 : 0.0;
+    };
+    return right(a, d, c) + right(d, b, c) - right(a, b, c) - right(b, a, d);
+  }
+
+  // Swaps for pairing first; then, with the pairs settled, the diagonal of
+  // each x y x y quad that makes more right-angled triangles.
   int quality_swaps() {
-    return swap_while(options_.swap, [this](EdgeHandle e) { return swap_gain(e); });
+    const int pairing = swap_while(options_.swap, [this](EdgeHandle e) { return swap_gain(e); });
+    return pairing + swap_while(options_.swap, [this](EdgeHandle e) { return diagonal_gain(e); });
   }
 
   RemeshResult finish() {
@@ -695,6 +738,8 @@ class Remesher {
   OpenMesh::FPropHandleT<int> face_t0_;    // the T0 face this triangle was cut from (or began as)
   std::vector<std::array<Vec3, 3>> t0_corners_;
   std::vector<Vec3> t0_normals_;
+  std::vector<Vec3> t0_centre_;     // per T0 face: its centroid ...
+  std::vector<double> t0_radius_;   // ... and the radius of the sphere about it that holds it
   std::vector<std::vector<FaceHandle>> pieces_;  // per T0 face: the faces cut from it (while inserting)
   std::vector<FaceHandle> last_piece_;           // per T0 face: where its last point fell
   std::size_t faces_seen_ = 0;                   // faces already in pieces_

@@ -114,15 +114,50 @@ inline double right_angled_fraction(const TriMesh& mesh, double tolerance = 15) 
 }
 
 // Triangles of t1 folded against T0: normal more than 60 degrees from the
-// normal of the T0 face nearest to the triangle's centroid.
+// normal of the T0 face nearest to the triangle's centroid. Where the centroid
+// lies on several T0 faces at once (a defective model's sheets lying on each
+// other with opposite normals, bad_c3d_beetle), the tree's pick among them is
+// arbitrary: such a triangle is folded only against every one of them.
 inline int folded_triangles(const TriMesh& t0, const TriMesh& t1) {
   const TriangleTree tree(t0);
+  const double cos_bound = std::cos(60 * M_PI / 180);
+  const double on_t0 = 1e-9 * diagonal(t0);
   int folded = 0;
   for (auto f : t1.faces()) {
-    const auto hit = tree.closest(t1.calc_face_centroid(f));
-    if ((t1.calc_face_normal(f) | t0.calc_face_normal(hit.face)) < std::cos(60 * M_PI / 180)) ++folded;
+    const Vec3 centroid = t1.calc_face_centroid(f);
+    const Vec3 normal = t1.calc_face_normal(f);
+    const auto hit = tree.closest(centroid);
+    if ((normal | t0.calc_face_normal(hit.face)) >= cos_bound) continue;
+    bool agrees = false;
+    if (hit.distance <= on_t0)
+      for (auto g : t0.faces()) {
+        if ((normal | t0.calc_face_normal(g)) < cos_bound) continue;
+        Vec3 c[3];
+        int k = 0;
+        for (auto u : t0.fv_range(g)) c[k++] = t0.point(u);
+        if ((closest_point_on_triangle(centroid, c[0], c[1], c[2]) - centroid).norm() <= on_t0) {
+          agrees = true;
+          break;
+        }
+      }
+    folded += agrees ? 0 : 1;
   }
   return folded;
+}
+
+// Per curve: the numbers of sheets (copies of a curve edge) found along it.
+inline std::map<int, std::set<int>> sheets_per_curve(const Model& model) {
+  std::map<std::pair<int, int>, int> copies, curve_of;
+  for (auto e : model.mesh.edges()) {
+    if (e.deleted() || !model.is_curve(e)) continue;
+    const int a = model.model_vertex(e.v0()), b = model.model_vertex(e.v1());
+    const std::pair<int, int> key(std::min(a, b), std::max(a, b));
+    ++copies[key];
+    curve_of[key] = model.curve(e);
+  }
+  std::map<int, std::set<int>> sheets;
+  for (const auto& [edge, n] : copies) sheets[curve_of[edge]].insert(n);
+  return sheets;
 }
 
 struct Expectations {
@@ -131,9 +166,9 @@ struct Expectations {
   double min_right_angled = 0.8;  // triangles with an angle within 90 +- 15 degrees
 };
 
-// T1 against T0: every point a vertex, topology per surface, curves, corners
-// and non-manifold edges kept, labels set, no fold against T0, Hausdorff
-// distance below 0.2% of the diagonal, parents on T0.
+// T1 against T0: every point a vertex, topology per surface, curves, corners,
+// non-manifold edges and the sheets along every curve kept, labels set, no
+// fold against T0, Hausdorff distance below 0.2% of the diagonal, parents on T0.
 inline void check_t1(const Model& t0, const Model& t1, const PointSet& points, const RemeshResult& result,
                      const Expectations& expect = {}) {
   const TriMesh& mesh = t1.mesh;
@@ -183,6 +218,7 @@ inline void check_t1(const Model& t0, const Model& t1, const PointSet& points, c
   CHECK(corners0 == corners1);
   const bool nonmanifold0 = count_nonmanifold_edges(t0) > 0;
   CHECK((count_nonmanifold_edges(t1) > 0) == nonmanifold0);
+  CHECK(sheets_per_curve(t1) == sheets_per_curve(t0));
   int unlabeled = 0;
   for (auto v : mesh.vertices()) unlabeled += (t1.label(v) == 0 || t1.label(v) == 1) ? 0 : 1;
   CHECK(unlabeled == 0);

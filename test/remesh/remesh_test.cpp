@@ -67,6 +67,41 @@ TEST_CASE("a checkerboard grid on the square: every original vertex replaced", "
   CHECK(mono == 0);
 }
 
+TEST_CASE("kites of a checkerboard grid: the diagonal that makes both halves right-angled", "[remesh]") {
+  // Every interior point with both indices odd moves by 0.3 of a cell towards
+  // +x +y: the cell below-left of it becomes a kite that one diagonal (through
+  // the moved point, 103 degrees opposite it on both sides) halves into two
+  // right-angled triangles and the other (the Delaunay one: 90 and 64
+  // degrees) into one. Both diagonals join same-label points, so pairing
+  // makes the same quad either way and the remesher takes the right-angled
+  // one; not at the boundary (kites with a corner on it), where the diagonal
+  // decides pairing's fans.
+  const int m = 10;
+  std::vector<std::pair<Vec3, int>> grid = square_grid(m);
+  for (int j = 1; j < m; j += 2)
+    for (int i = 1; i < m; i += 2) grid[j * (m + 1) + i].first += Vec3(0.3, 0.3, 0) / m;
+  const Model t0 = classified(shapes::square(7));
+  const PointSet points = point_set(t0, grid);
+  Model t1;
+  const RemeshResult result = remesh_copy(t0, t1, points);
+  check_t1(t0, t1, points, result, {true, 1.0, 0.75});  // 0.625 with the Delaunay diagonals
+  const auto vertex_at = [&](const Vec3& x) -> VertexHandle {
+    for (auto v : t1.mesh.vertices())
+      if ((t1.mesh.point(v) - x).norm() < 1e-9) return v;
+    return VertexHandle();
+  };
+  int inner_kites = 0, split_right = 0;
+  for (int j = 3; j < m; j += 2)
+    for (int i = 3; i < m; i += 2) {
+      ++inner_kites;
+      const VertexHandle apex = vertex_at(grid[j * (m + 1) + i].first);
+      const VertexHandle base = vertex_at(grid[(j - 1) * (m + 1) + i - 1].first);
+      split_right += t1.mesh.find_halfedge(apex, base).is_valid() ? 1 : 0;
+    }
+  CHECK(inner_kites == 16);
+  CHECK(split_right == inner_kites);
+}
+
 TEST_CASE("a box: curve points on its 12 edges, surface points on its 6 faces", "[remesh]") {
   const Model t0 = classified(shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1), 3));
   const PointSet points = point_set(t0, lattice_on(t0, 4, Vec3(0, 0, 0), Vec3(1, 1, 1)));
