@@ -55,6 +55,18 @@ class Regularizer {
     mark_creases();
     mark_interior();
     orient_surfaces();
+    Vec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+    for (auto v : t0.mesh.vertices()) {
+      lo.minimize(t0.mesh.point(v));
+      hi.maximize(t0.mesh.point(v));
+    }
+    offset_allowance_ = options.offset_rel * (hi - lo).norm();
+    floor_ = options.sj_floor;
+    if (options.keep_min) {
+      double global = std::numeric_limits<double>::max();
+      for (auto f : mesh_.faces()) global = std::min(global, face_sj(f));
+      floor_ = std::max(floor_, global);
+    }
   }
   ~Regularizer() { mesh_.remove_property(crease_); }
 
@@ -182,7 +194,7 @@ class Regularizer {
     c /= 4;
     FaceT0& t = face_t0(f);
     if (t.known && t.centroid == c) return t.normal;
-    projector_.onto_surface(c, surface, t.triangle);
+    t.offset = (projector_.onto_surface(c, surface, t.triangle) - c).norm();
     auto it = orientation_.find(surface);
     t.known = true;
     t.centroid = c;
@@ -223,10 +235,18 @@ class Regularizer {
     if (OpenMesh::dot(principal_normal(q), reference_normal(f)) < 0) return -1;
     return scaled_jacobian(mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3]));
   }
-  double min_sj(const std::set<FaceHandle>& faces) {
-    double sj = std::numeric_limits<double>::max();
-    for (FaceHandle f : faces) sj = std::min(sj, face_sj(f));
-    return sj;
+  // The minimum sj of some faces and the largest distance of their centroids to T0.
+  struct RegionQuality {
+    double min_sj = std::numeric_limits<double>::max();
+    double offset = 0;
+  };
+  RegionQuality quality(const std::set<FaceHandle>& faces) {
+    RegionQuality q;
+    for (FaceHandle f : faces) {
+      q.min_sj = std::min(q.min_sj, face_sj(f));
+      q.offset = std::max(q.offset, face_t0(f).offset);
+    }
+    return q;
   }
   std::set<FaceHandle> faces_around(const std::set<VertexHandle>& vertices) const {
     std::set<FaceHandle> faces;
@@ -238,8 +258,9 @@ class Regularizer {
   // The T0 triangle nearest a face's centroid (a search hint) and its normal there.
   struct FaceT0 {
     int triangle = -1;
-    bool known = false;  // normal is the one at centroid
+    bool known = false;  // normal and offset are the ones at centroid
     Vec3 centroid, normal;
+    double offset = 0;   // distance of the centroid to T0
   };
   FaceT0& face_t0(FaceHandle f) {
     if (f.idx() >= static_cast<int>(face_t0_.size())) face_t0_.resize(mesh_.n_faces());
@@ -262,13 +283,14 @@ class Regularizer {
   struct Edit {
     std::vector<Quad> old_quads, new_quads;
     std::vector<int> old_surfaces;
+    std::vector<FaceT0> old_t0;  // the old faces' T0 normals, valid again once they are back
     std::map<std::pair<int, int>, EdgeMarks> marks;
     std::vector<std::pair<VertexHandle, Vec3>> old_points;
     std::vector<std::pair<VertexHandle, int>> old_hints;
     std::vector<VertexHandle> new_vertices;
     VertexHandle gone;  // isolated by the edit, deleted when it is kept
     int seed = -1;      // T0 triangle hint of the first replaced face
-    double before = 0;  // minimum sj around the touched vertices and their neighbours, before
+    RegionQuality before;  // minimum sj and offset around the touched vertices and their neighbours, before
   };
   std::pair<int, int> edge_key(HalfedgeHandle h) const {
     const int a = mesh_.from_vertex_handle(h).idx(), b = mesh_.to_vertex_handle(h).idx();
@@ -282,7 +304,7 @@ class Regularizer {
   void undo(std::vector<Edit>& edits) {
     for (auto it = edits.rbegin(); it != edits.rend(); ++it) undo(*it);
   }
-  bool finish(std::vector<Edit>& edits, const std::set<VertexHandle>& touched, double before);
+  bool finish(std::vector<Edit>& edits, const std::set<VertexHandle>& touched, const RegionQuality& before);
   bool perform(const Candidate& c, Edit& edit, std::set<VertexHandle>& touched);
   bool apply(const Candidate& c);
   bool apply_pair(const Candidate& first);
@@ -304,6 +326,9 @@ class Regularizer {
   std::vector<int> hints_;       // per vertex: t0 triangle of its last projection
   std::vector<FaceT0> face_t0_;  // per face
   std::map<int, double> orientation_;  // per surface: +1 or -1
+  double offset_allowance_ = 0;          // options_.offset_rel times T0's bounding-box diagonal
+  double floor_ = 0;                     // sj_floor, or the starting minimum sj when higher (keep_min)
+  std::vector<char> dirty_;              // per vertex: worth trying (again) in the next sweep
   std::vector<char> interior_;           // per vertex, see interior()
   OpenMesh::EPropHandleT<bool> crease_;  // edges sharper than feature_angle at the start
   bool topology_changed_ = false;
@@ -420,6 +445,7 @@ bool Regularizer::replace(Edit& edit, const std::vector<FaceHandle>& old_faces, 
   for (FaceHandle f : old_faces) {
     edit.old_quads.push_back(quad(f));
     edit.old_surfaces.push_back(quads_.surface(f));
+    edit.old_t0.push_back(face_t0(f));
     for (auto h : mesh_.fh_range(f))
       edit.marks[edge_key(h)] = {quads_.curve(mesh_.edge_handle(h)), mesh_.property(crease_, mesh_.edge_handle(h))};
   }
@@ -444,15 +470,18 @@ void Regularizer::undo(Edit& edit) {
   for (auto it = edit.old_points.rbegin(); it != edit.old_points.rend(); ++it) mesh_.set_point(it->first, it->second);
   for (auto it = edit.old_hints.rbegin(); it != edit.old_hints.rend(); ++it) hint(it->first) = it->second;
   for (const Quad& q : edit.new_quads) mesh_.delete_face(mesh_.face_handle(mesh_.find_halfedge(q[0], q[1])), false);
-  if (add_quads(edit.old_quads, edit.old_surfaces, edit.seed, edit.marks).empty())
-    throw MeshingError("regularize: an undone operation could not restore its faces");
+  const std::vector<FaceHandle> restored = add_quads(edit.old_quads, edit.old_surfaces, edit.seed, edit.marks);
+  if (restored.empty()) throw MeshingError("regularize: an undone operation could not restore its faces");
+  for (std::size_t i = 0; i < restored.size(); ++i) face_t0(restored[i]) = edit.old_t0[i];
   for (VertexHandle v : edit.new_vertices) mesh_.delete_vertex(v, false);
 }
 
 // Relaxes the free vertices of the region (touched and their neighbours) and
-// keeps the edit when the region is unfolded and its minimum sj is at least
-// min(before, sj_floor).
-bool Regularizer::finish(std::vector<Edit>& edits, const std::set<VertexHandle>& touched, double before) {
+// keeps the edit when the region is unfolded, its minimum sj is at least
+// min(before, floor_) and its quads' centroids stay within the allowance of
+// T0 or no farther than before.
+bool Regularizer::finish(std::vector<Edit>& edits, const std::set<VertexHandle>& touched,
+                         const RegionQuality& before) {
   std::set<VertexHandle> region = region_of(touched);
   std::vector<VertexHandle> movers;
   for (VertexHandle v : region)
@@ -464,10 +493,15 @@ bool Regularizer::finish(std::vector<Edit>& edits, const std::set<VertexHandle>&
       for (auto w : mesh_.vv_range(v)) centre += mesh_.point(w), ++neighbours;
       move(edits.back(), v, centre / neighbours);
     }
-  const double after = min_sj(faces_around(region));
-  if (after > 0 && after >= std::min(before, options_.sj_floor)) {
+  const RegionQuality after = quality(faces_around(region));
+  if (after.min_sj > 0 && after.min_sj >= std::min(before.min_sj, floor_) &&
+      after.offset <= std::max(before.offset, offset_allowance_)) {
     for (const Edit& edit : edits)
       if (edit.gone.is_valid()) mesh_.delete_vertex(edit.gone, false);
+    // The candidates and checks of the vertices two rings around changed.
+    dirty_.resize(mesh_.n_vertices(), 1);
+    for (VertexHandle v : region_of(region))
+      if (!mesh_.status(v).deleted()) dirty_[v.idx()] = 1;
     return true;
   }
   undo(edits);
@@ -542,7 +576,7 @@ bool Regularizer::perform(const Candidate& c, Edit& edit, std::set<VertexHandle>
       break;
     }
   }
-  edit.before = min_sj(faces_around(region_of(mine)));
+  edit.before = quality(faces_around(region_of(mine)));
   if (!replace(edit, old_faces, new_quads)) return false;
   touched.insert(mine.begin(), mine.end());
   touched.insert(edit.new_vertices.begin(), edit.new_vertices.end());
@@ -620,7 +654,11 @@ int Regularizer::sweep() {
   for (auto v : mesh_.vertices())
     if (irregular(v)) targets.push_back(v);
   int accepted = 0;
+  dirty_.resize(mesh_.n_vertices(), 1);
   for (VertexHandle v : targets) {
+    // A vertex where everything failed is tried again only when an operation nearby was kept.
+    if (!dirty_[v.idx()]) continue;
+    dirty_[v.idx()] = 0;
     std::set<std::array<int, 4>> tried;
     Candidate c(Candidate::Rotate);
     bool done = false;

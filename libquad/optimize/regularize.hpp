@@ -11,6 +11,11 @@ struct RegularizeOptions {
                               // accepts no operation ends the loop early
   double sj_floor = 0.3;      // an operation may leave a quad of its region below
                               // this only when the region's minimum sj does not drop
+  bool keep_min = true;       // the floor rises to the mesh's minimum sj at the start when that
+                              // is higher: the global minimum never drops
+  double offset_rel = 5e-4;   // a region's quad centroids may end this far from T0 (times T0's
+                              // bounding-box diagonal: a quarter of the 0.2% distance bar), or
+                              // no farther than before: no quad cuts across a fillet
   int relax_iterations = 4;   // centre-of-neighbours moves of the region's free surface
                               // vertices (projected onto T0) after each operation
   int max_candidates = 8;     // operations tried per irregular vertex and sweep, best first
@@ -42,7 +47,8 @@ struct RegularizeReport {
 // when it lowers the deviation of the vertices it touches and, after its
 // region's free vertices moved to the centres of their neighbours (projected
 // onto T0), the region is unfolded and its minimum sj is at least
-// min(its old minimum, sj_floor); otherwise it is undone. Curve edges are never
+// min(its old minimum, floor), floor = sj_floor (with keep_min: at least the
+// mesh's minimum sj at the start); otherwise it is undone. Curve edges are never
 // touched, curve vertices never merged away, corners and curve vertices never
 // moved. Quads and T0 share surface and curve ids. Throws InputError when a
 // face is not a quad.
