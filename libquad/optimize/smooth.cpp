@@ -827,8 +827,11 @@ void Smoother::jump_out_of_tangles() {
 // corner `kept`, which has its label, so the mesh stays all-quad and
 // bipartite. The faces around `gone` take `kept` in its place; `kept` stays
 // where it is when it cannot move, else takes the best of its place, gone's
-// and their midpoint, and is optimised from there. Undone unless the faces
-// around the merged vertex are less tangled than those of the two corners were.
+// and their midpoint, and is optimised from there. Kept when the faces around
+// the merged vertex are less tangled than those of the two corners were; for
+// a tangled quad, else when optimising the ring (the other corners of those
+// faces) and kept again leaves the faces around them all less tangled (on a
+// strip of slivers kept alone cannot open the quads beside it). Else undone.
 bool Smoother::try_diagonal_collapse(FaceHandle f, VertexHandle gone) {
   const Quad q = quad(f);
   const int gone_corner = static_cast<int>(std::find(q.begin(), q.end(), gone) - q.begin());
@@ -851,9 +854,21 @@ bool Smoother::try_diagonal_collapse(FaceHandle f, VertexHandle gone) {
     if (std::set<VertexHandle>(merged.begin(), merged.end()).size() != 4) return false;
     new_quads.push_back(merged);
   }
+  const Tangle own = tangle({f});
+  const bool tangled = own.inverted + own.folded > 0;
   std::set<FaceHandle> region(old_faces.begin(), old_faces.end());
   for (FaceHandle g : faces_around(kept)) region.insert(g);
+  std::set<VertexHandle> ring;
+  for (FaceHandle g : region)
+    for (auto v : mesh_.fv_range(g))
+      if (v != gone && v != kept) ring.insert(v);
   const Tangle before = tangle(std::vector<FaceHandle>(region.begin(), region.end()));
+  std::set<FaceHandle> wide_region = region;
+  for (VertexHandle v : ring)
+    for (FaceHandle g : faces_around(v)) wide_region.insert(g);
+  const Tangle wide_before = tangle(std::vector<FaceHandle>(wide_region.begin(), wide_region.end()));
+  std::vector<std::pair<Vec3, int>> ring_places;
+  for (VertexHandle v : ring) ring_places.emplace_back(mesh_.point(v), hint(v));
   const Vec3 gone_point = mesh_.point(gone), kept_point = mesh_.point(kept);
   const int kept_hint = hint(kept);
   const int surface = quads_.surface(f);
@@ -861,7 +876,9 @@ bool Smoother::try_diagonal_collapse(FaceHandle f, VertexHandle gone) {
   if (added.empty()) return false;
 
   const std::vector<FaceHandle> merged = faces_around(kept);
-  if (const Mobility m = mobility(kept); m.freedom != Freedom::Fixed) {
+  const Mobility m = mobility(kept);
+  constexpr int kRounds = 3;
+  if (m.freedom != Freedom::Fixed) {
     Neighbourhood around = neighbourhood(kept, merged);
     Vec3 best_point = kept_point;
     Tangle best = tangle_at(around, kept_point);
@@ -872,22 +889,45 @@ bool Smoother::try_diagonal_collapse(FaceHandle f, VertexHandle gone) {
     quads_.set_point(kept, best_point);
     touch(kept);
     for (FaceHandle g : merged) set_reference_normal(g);
-    constexpr int kRounds = 3;
     for (int round = 0; round < kRounds; ++round) optimize_vertex(kept);
   }
   for (FaceHandle g : merged) set_reference_normal(g);
-  if (tangle(merged).better_than(before)) {
+  bool accept = tangle(merged).better_than(before);
+  // The faces around the ring, after the merge.
+  std::vector<FaceHandle> wide_merged;
+  if (!accept && tangled) {
+    std::set<FaceHandle> faces(merged.begin(), merged.end());
+    for (VertexHandle v : ring)
+      for (FaceHandle g : faces_around(v)) faces.insert(g);
+    wide_merged.assign(faces.begin(), faces.end());
+    for (int round = 0; round < kRounds; ++round) {
+      for (VertexHandle v : ring) optimize_vertex(v);
+      optimize_vertex(kept);
+    }
+    for (FaceHandle g : wide_merged) set_reference_normal(g);
+    accept = tangle(wide_merged).better_than(wide_before);
+  }
+  if (accept) {
     mesh_.delete_vertex(gone, false);
     return true;
   }
   quads_.set_point(kept, kept_point);
   hint(kept) = kept_hint;
   touch(kept);
+  auto place = ring_places.begin();
+  for (VertexHandle v : ring) {
+    quads_.set_point(v, place->first);
+    hint(v) = place->second;
+    touch(v);
+    ++place;
+  }
   if (replace_faces(added, old_quads, surface).empty()) {  // kept: the old faces do not fit back
     mesh_.delete_vertex(gone, false);
     return true;
   }
   for (FaceHandle g : faces_around(kept)) set_reference_normal(g);
+  for (FaceHandle g : wide_merged)
+    if (!mesh_.status(g).deleted()) set_reference_normal(g);
   return false;
 }
 
