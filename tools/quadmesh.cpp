@@ -1,5 +1,6 @@
 // quadmesh IN -o OUT: the whole pipeline in one process.
 #include <cstdio>
+#include <functional>
 #include <iostream>
 
 #include "core/stopwatch.hpp"
@@ -28,6 +29,8 @@ int main(int argc, char** argv) {
     options.pair.seed = static_cast<unsigned>(cmd.integer("--seed", static_cast<int>(options.pair.seed)));
     options.smooth = lq::cli::smooth_options(cmd);
 
+    lq::cli::ProgressLine progress(cmd);
+    options.progress = std::ref(progress);
     lq::Stats stats;
     lq::Stopwatch clock;
     lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());
@@ -38,13 +41,16 @@ int main(int argc, char** argv) {
 
     const lq::QuadModel quads = lq::run_pipeline(std::move(model), options, stats);
     clock.lap();
+    progress("write", 0.95);
     lq::cli::write_output(cmd, quads);
     stats.time.push_back({"write", clock.lap()});
     stats.peak_rss_mb = lq::peak_rss_mb();
 
     if (measure) {
+      progress("quality", 0.97);
       stats.quality = lq::measure_quality(quads, input);
       stats.has_quality = true;
+      progress.finish();
       const std::string json = lq::stats_json(stats);
       if (cmd.has("--stats")) lq::write_text_file(cmd.text("--stats"), json);
       if (cmd.has("-v")) std::cerr << json;

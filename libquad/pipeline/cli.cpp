@@ -4,6 +4,8 @@
 #include <iostream>
 #include <new>
 
+#include <unistd.h>
+
 #include "core/error.hpp"
 #include "io/model_io.hpp"
 #include "pipeline/pipeline.hpp"
@@ -81,8 +83,8 @@ std::vector<Flag> common_flags() {
       {"--angle", "DEG", "feature dihedral angle threshold (default 40)"},
       {"--weld-tol", "D", "weld points closer than D (default 0: exact duplicates)"},
       {"--stats", "FILE", "write the stats JSON to FILE"},
-      {"-q", "", "quiet: no warnings on stderr"},
-      {"-v", "", "verbose: stage timings on stderr"},
+      {"-q", "", "quiet: no warnings and no progress line on stderr"},
+      {"-v", "", "verbose: progress and the stats JSON on stderr, also when it is not a terminal"},
   };
 }
 
@@ -129,6 +131,24 @@ SmoothOptions smooth_options(const CommandLine& cmd) {
 
 void classify_input(const CommandLine& cmd, Model& model) {
   if (!model.classified) classify_stage(model, classify_options(cmd));
+}
+
+ProgressLine::ProgressLine(const CommandLine& cmd) : tool_(cmd.tool()) {
+  terminal_ = isatty(STDERR_FILENO) == 1;
+  enabled_ = cmd.has("-v") || (terminal_ && !cmd.quiet());
+}
+
+void ProgressLine::finish() {
+  if (shown_ && terminal_) std::cerr << "\r\033[K" << std::flush;
+  shown_ = false;
+}
+
+void ProgressLine::operator()(const char* stage, double done) {
+  constexpr double kQuietSeconds = 1;  // short runs print nothing
+  if (!enabled_ || clock_.total() < kQuietSeconds) return;
+  shown_ = true;
+  std::cerr << (terminal_ ? "\r\033[K" : "") << tool_ << ": " << stage << " " << static_cast<int>(100 * done) << "%"
+            << (terminal_ ? "" : "\n") << std::flush;
 }
 
 template <class Mesh>

@@ -11,6 +11,7 @@
 
 #include "classify/classify.hpp"
 #include "core/model.hpp"
+#include "core/stopwatch.hpp"
 #include "optimize/smooth.hpp"
 
 namespace lq::cli {
@@ -76,6 +77,22 @@ void classify_input(const CommandLine& cmd, Model& model);
 
 // Whether a flag of common_and_size_field_flags beyond the common ones was given.
 bool size_field_requested(const CommandLine& cmd);
+
+// The progress line of a long run on stderr: "quadmesh: remesh 20%", from the
+// first stage that starts after a second, on a terminal unless -q, or with -v
+// anywhere (one line a stage when stderr is not a terminal).
+class ProgressLine {
+ public:
+  explicit ProgressLine(const CommandLine& cmd);
+  ~ProgressLine() { finish(); }
+  void operator()(const char* stage, double done);
+  void finish();  // clears the line on a terminal, before other output
+
+ private:
+  std::string tool_;
+  bool enabled_ = false, terminal_ = false, shown_ = false;
+  Stopwatch clock_;
+};
 
 // Writes the tool's output model to -o (default "-": OBJ on stdout).
 template <class Mesh>

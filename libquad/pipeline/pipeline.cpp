@@ -145,7 +145,14 @@ Model reference_surface(const QuadModel& quads) {
 }
 
 QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats) {
+  // The stages' shares of a typical run (bench/: the remesh and the
+  // optimisation dominate); the direct method skips field, points and remesh.
+  const bool frontal = options.method == Method::frontal;
+  auto starts = [&](const char* stage, double done) {
+    if (options.progress) options.progress(stage, done);
+  };
   Stopwatch watch;
+  starts("classify", 0);
   stats.input_vertices = model.num_model_vertices;
   stats.input_triangles = static_cast<int>(model.mesh.n_faces());
   stats.bbox_diagonal = bbox_diagonal(model.mesh);
@@ -155,16 +162,19 @@ QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats
   model = handoff(model);
   const Model t0 = model;
   SizeRequest uniform;  // the direct method only: the frontal one pairs T1 as it is
-  if (options.method == Method::frontal) {
+  if (frontal) {
+    starts("field", 0.02);
     const Fields fields = field_stage(model, options.size, options.cross);
     stats.singularities = static_cast<int>(fields.cross.singularities().size());
     stats.time.push_back({"field", watch.lap()});
 
     model = handoff(model);
+    starts("points", 0.1);
     const PointSet points = points_stage(model, fields, options.points, &stats.points);
     stats.time.push_back({"points", watch.lap()});
 
     model = handoff(model);
+    starts("remesh", 0.2);
     stats.remesh = remesh_stage(model, points, options.remesh);
     stats.time.push_back({"remesh", watch.lap()});
     model = handoff(model);
@@ -172,11 +182,13 @@ QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats
     uniform = {options.size.size, options.size.size_rel, options.size.quads};
   }
 
+  starts("quad", frontal ? 0.55 : 0.05);
   QuadModel quads = pair_stage(model, uniform, options.pair, &stats.pair);
   stats.steiner_points = stats.pair.steiner_points + stats.pair.curve_steiner_points;
   stats.time.push_back({"quad", watch.lap()});
 
   quads = handoff(quads);
+  starts("optimize", frontal ? 0.65 : 0.4);
   smooth_quads(quads, t0, options.smooth);
   compact(quads);
   stats.time.push_back({"optimize", watch.lap()});

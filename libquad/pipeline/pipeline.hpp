@@ -3,6 +3,7 @@
 // same mesh: each stage's result is handed to the next as a pipe would.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -46,8 +47,13 @@ enum class Method {
   direct,   // pairing of T0 refined uniformly to the base size: no field, no points
 };
 
+// Told as each stage starts: its name and the share of a typical run's time
+// that the stages before it take (0 to 1), for a progress line.
+using ProgressCallback = std::function<void(const char* stage, double done)>;
+
 struct PipelineOptions {
   Method method = Method::frontal;
+  ProgressCallback progress;  // none by default
   ClassifyOptions classify;
   SizeOptions size;  // the direct method uses its uniform base size only
   CrossFieldOptions cross;

@@ -277,8 +277,9 @@ TEST_CASE("quadmesh --optimize levels", "[e2e][optimize]") {
   for (int level : {0, 1, 2}) {
     const std::string json = dir + "/" + std::to_string(level) + ".json";
     REQUIRE(shell(bin + "/quadmesh " + model + " -q --optimize " + std::to_string(level) + " -o " + dir +
-                  "/out.obj --stats " + json) == 0);
+                  "/out.obj --stats " + json + " 2> " + dir + "/err.txt") == 0);
     stats[level] = slurp(json);
+    CHECK(slurp(dir + "/err.txt").empty());  // -q: no progress line, no warning
   }
   // Level 0 leaves pairing's quads as they are: on T1's points, some fold.
   CHECK(stats_number(stats[0], "inverted") > 0);
