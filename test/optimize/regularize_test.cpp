@@ -208,6 +208,54 @@ TEST_CASE("an edge rotated at a curve vertex comes back without moving the curve
   check_regular(quads, before);
 }
 
+TEST_CASE("an edge rotated on a cylinder comes back, the vertices on the cylinder T0", "[regularize]") {
+  const int around = 16, height = 6;
+  const double r = 1, length = 2;
+  auto rims = [&](auto& model) {
+    for (auto f : model.mesh.faces()) model.mesh.property(model.f_surface, f) = 0;
+    model.num_surfaces = 1;
+    for (auto e : model.mesh.edges())
+      model.mesh.property(model.e_curve, e) =
+          model.mesh.is_boundary(e) ? (model.mesh.point(e.v0())[2] < length / 2 ? 0 : 1) : -1;
+    update_curves(model);
+  };
+  Model t0 = build_model<TriMesh>(shapes::cylinder(r, length, 48, 12));
+  rims(t0);
+  MeshSoup soup;
+  for (int j = 0; j <= height; ++j)
+    for (int i = 0; i < around; ++i) {
+      const double t = 2 * M_PI * i / around;
+      soup.points.push_back(Vec3(r * std::cos(t), r * std::sin(t), length * j / height));
+    }
+  auto id = [&](int i, int j) { return j * around + i % around; };
+  for (int j = 0; j < height; ++j)
+    for (int i = 0; i < around; ++i) {
+      // Cells (5,2) and (6,2) split their hexagon along (7,2)-(5,3) instead of (6,2)-(6,3).
+      std::array<int, 4> f = {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)};
+      if (j == 2 && i == 5) f = {id(5, 2), id(6, 2), id(7, 2), id(5, 3)};
+      if (j == 2 && i == 6) f = {id(7, 2), id(7, 3), id(6, 3), id(5, 3)};
+      soup.add_face(f.data(), 4);
+    }
+  QuadModel quads = build_model<PolyMesh>(soup);
+  rims(quads);
+  REQUIRE(measure_quality(quads).irregular_interior == 4);
+
+  const RegularizeReport report = regularize_quads(quads, t0);
+  CHECK(report.edges_rotated == 1);
+  const QualityReport q = measure_quality(quads, t0);
+  CHECK(q.all_quad());
+  CHECK(q.irregular_interior == 0);
+  CHECK(q.sj_min > 0.9);
+  CHECK(q.faces == around * height);
+  // On T0, a 48-gon prism inside the circle: within its sagitta of the circle.
+  const double sagitta = r * (1 - std::cos(M_PI / 48));
+  for (auto v : quads.mesh.vertices()) {
+    const Vec3& p = quads.mesh.point(v);
+    CHECK(std::hypot(p[0], p[1]) <= r + 1e-12);
+    CHECK(std::hypot(p[0], p[1]) >= r - sagitta - 1e-12);
+  }
+}
+
 TEST_CASE("a face that is not a quad is refused", "[regularize]") {
   MeshSoup soup = shapes::square(2);
   QuadModel tris = build_model<PolyMesh>(soup);
