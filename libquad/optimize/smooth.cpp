@@ -323,6 +323,9 @@ class Smoother {
   bool try_inner_quad_split(FaceHandle f);
   bool try_rotate_edge(HalfedgeHandle shared);
   bool try_diagonal_collapse(FaceHandle f, VertexHandle gone);
+  // A doublet: an interior surface vertex v with two quads (v, a, x, b) and
+  // (v, b, y, a) of one surface; both become the quad (a, x, b, y).
+  bool doublet(VertexHandle v, std::array<FaceHandle, 2>& faces, Quad& merged) const;
   // The face of the halfedge a->b, invalid when there is none: a repair that
   // is undone rebuilds its faces under new handles, the same quads in the same
   // orientation, so callers that try again find their face by two corners.
@@ -573,25 +576,33 @@ std::vector<FaceHandle> Smoother::replace_faces(const std::vector<FaceHandle>& o
   return added;
 }
 
-// A doublet: an interior surface vertex v with two quads (v, a, x, b) and
-// (v, b, y, a). Both become the quad (a, x, b, y) and v goes.
+bool Smoother::doublet(VertexHandle v, std::array<FaceHandle, 2>& faces, Quad& merged) const {
+  if (mesh_.valence(v) != 2 || mesh_.is_boundary(v) || mobility(v).freedom != Freedom::Surface) return false;
+  const HalfedgeHandle h = mesh_.halfedge_handle(v);
+  const FaceHandle f1 = mesh_.face_handle(h), f2 = mesh_.opposite_face_handle(h);
+  if (f1 == f2 || quads_.surface(f1) != quads_.surface(f2)) return false;
+  // f1 holds h = v->a: (v, a, x, b).
+  const VertexHandle a = mesh_.to_vertex_handle(h);
+  const VertexHandle x = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h));
+  const VertexHandle b = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(mesh_.next_halfedge_handle(h)));
+  // f2 holds the opposite halfedge a->v: (a, v, b, y).
+  const VertexHandle y = mesh_.from_vertex_handle(mesh_.prev_halfedge_handle(mesh_.opposite_halfedge_handle(h)));
+  if (x == y || a == b) return false;
+  faces = {f1, f2};
+  merged = Quad{a, x, b, y};
+  return true;
+}
+
+// Doublets are merged (both quads become one) and their vertex goes.
 void Smoother::merge_doublets() {
   const std::size_t max_sweeps = mesh_.n_vertices();
   for (std::size_t sweep = 0; sweep < max_sweeps; ++sweep) {
     int merged = 0;
     for (auto v : mesh_.vertices()) {
-      if (mesh_.valence(v) != 2 || mesh_.is_boundary(v) || mobility(v).freedom != Freedom::Surface) continue;
-      const HalfedgeHandle h = mesh_.halfedge_handle(v);
-      const FaceHandle f1 = mesh_.face_handle(h), f2 = mesh_.opposite_face_handle(h);
-      if (f1 == f2 || quads_.surface(f1) != quads_.surface(f2)) continue;
-      // f1 holds h = v->a: (v, a, x, b).
-      const VertexHandle a = mesh_.to_vertex_handle(h);
-      const VertexHandle x = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h));
-      const VertexHandle b = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(mesh_.next_halfedge_handle(h)));
-      // f2 holds the opposite halfedge a->v: (a, v, b, y).
-      const VertexHandle y = mesh_.from_vertex_handle(mesh_.prev_halfedge_handle(mesh_.opposite_halfedge_handle(h)));
-      if (x == y || a == b) continue;
-      if (replace_faces({f1, f2}, {Quad{a, x, b, y}}, quads_.surface(f1)).empty()) continue;
+      std::array<FaceHandle, 2> faces;
+      Quad merged_quad;
+      if (!doublet(v, faces, merged_quad)) continue;
+      if (replace_faces({faces[0], faces[1]}, {merged_quad}, quads_.surface(faces[0])).empty()) continue;
       mesh_.delete_vertex(v, false);
       ++merged;
     }
@@ -838,8 +849,24 @@ bool Smoother::try_diagonal_collapse(FaceHandle f, VertexHandle gone) {
   const VertexHandle kept = q[(gone_corner + 2) % 4];
   const VertexHandle side_a = q[(gone_corner + 1) % 4], side_b = q[(gone_corner + 3) % 4];
   if (mobility(gone).freedom != Freedom::Surface || quads_.has_copies(kept)) return false;
-  // The side corners keep one edge of the two they had to the diagonal.
-  if (!keeps_enough_edges(side_a) || !keeps_enough_edges(side_b)) return false;
+  // The side corners keep one edge of the two they had to the diagonal; a free
+  // interior one with three becomes a doublet and is merged away, its third
+  // neighbour losing an edge too.
+  std::vector<VertexHandle> doublets;
+  for (VertexHandle side : {side_a, side_b}) {
+    if (keeps_enough_edges(side)) continue;
+    if (mesh_.valence(side) != 3 || mesh_.is_boundary(side) || mobility(side).freedom != Freedom::Surface)
+      return false;
+    for (auto w : mesh_.vv_range(side))
+      if (w != gone && w != kept && !keeps_enough_edges(w)) return false;
+    doublets.push_back(side);
+  }
+  // kept takes gone's edges but the two to the sides, and loses one per doublet.
+  if (!doublets.empty()) {
+    bool on_curve = false;
+    for (auto h : mesh_.voh_range(kept)) on_curve = on_curve || splits_fan(h);
+    if (mesh_.valence(kept) + mesh_.valence(gone) - 2 - doublets.size() < (on_curve ? 2u : 3u)) return false;
+  }
   // A neighbour of both corners (besides the side ones) would get two edges to kept.
   for (auto w : mesh_.vv_range(gone))
     if (w != side_a && w != side_b && mesh_.find_halfedge(kept, w).is_valid()) return false;
@@ -872,8 +899,39 @@ bool Smoother::try_diagonal_collapse(FaceHandle f, VertexHandle gone) {
   const Vec3 gone_point = mesh_.point(gone), kept_point = mesh_.point(kept);
   const int kept_hint = hint(kept);
   const int surface = quads_.surface(f);
-  const std::vector<FaceHandle> added = replace_faces(old_faces, new_quads, surface);
-  if (added.empty()) return false;
+  if (replace_faces(old_faces, new_quads, surface).empty()) return false;
+  // Each doublet merge, to undo in reverse: its two quads and the merged one.
+  std::vector<std::pair<std::vector<Quad>, Quad>> merges;
+  // Puts the old faces back (found by their corners: undoing a merge renews
+  // handles); false when they do not fit, which keeps the new ones.
+  auto undo = [&] {
+    for (auto it = merges.rbegin(); it != merges.rend(); ++it)
+      if (replace_faces({face_from(it->second[0], it->second[1])}, it->first, surface).empty()) return false;
+    std::vector<FaceHandle> added;
+    for (const Quad& n : new_quads) added.push_back(face_from(n[0], n[1]));
+    return !replace_faces(added, old_quads, surface).empty();
+  };
+  // The corners that the kept collapse leaves without a face.
+  auto drop_isolated = [&] {
+    for (VertexHandle v : doublets)
+      if (!mesh_.halfedge_handle(v).is_valid()) mesh_.delete_vertex(v, false);
+    mesh_.delete_vertex(gone, false);
+  };
+  for (VertexHandle side : doublets) {
+    std::array<FaceHandle, 2> pair;
+    Quad merged_quad;
+    const std::vector<Quad> pair_quads = doublet(side, pair, merged_quad) ? std::vector<Quad>{quad(pair[0]), quad(pair[1])}
+                                                                         : std::vector<Quad>{};
+    if (pair_quads.empty() || replace_faces({pair[0], pair[1]}, {merged_quad}, surface).empty()) {
+      if (!undo()) {
+        drop_isolated();
+        return true;
+      }
+      for (FaceHandle g : faces_around(kept)) set_reference_normal(g);
+      return false;
+    }
+    merges.emplace_back(pair_quads, merged_quad);
+  }
 
   const std::vector<FaceHandle> merged = faces_around(kept);
   const Mobility m = mobility(kept);
@@ -908,7 +966,7 @@ bool Smoother::try_diagonal_collapse(FaceHandle f, VertexHandle gone) {
     accept = tangle(wide_merged).better_than(wide_before);
   }
   if (accept) {
-    mesh_.delete_vertex(gone, false);
+    drop_isolated();
     return true;
   }
   quads_.set_point(kept, kept_point);
@@ -921,8 +979,8 @@ bool Smoother::try_diagonal_collapse(FaceHandle f, VertexHandle gone) {
     touch(v);
     ++place;
   }
-  if (replace_faces(added, old_quads, surface).empty()) {  // kept: the old faces do not fit back
-    mesh_.delete_vertex(gone, false);
+  if (!undo()) {  // kept: the old faces do not fit back
+    drop_isolated();
     return true;
   }
   for (FaceHandle g : faces_around(kept)) set_reference_normal(g);
