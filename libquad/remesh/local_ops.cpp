@@ -47,8 +47,6 @@ bool collapse_passes(const Model& model, HalfedgeHandle h, const CollapseOptions
                      const ReferenceNormal& reference, const ChangeFit& fit, double must_beat,
                      double& quality) {
   const TriMesh& mesh = model.mesh;
-  // is_collapse_ok is not const in OpenMesh, but only reads.
-  if (!const_cast<TriMesh&>(mesh).is_collapse_ok(h)) return false;
   const VertexHandle v0 = mesh.from_vertex_handle(h), v1 = mesh.to_vertex_handle(h);
   const HalfedgeHandle o = mesh.opposite_halfedge_handle(h);
   // A triangle (v0, v1, x) disappears and its edges v0-x and v1-x become one:
@@ -101,6 +99,10 @@ bool collapse_passes(const Model& model, HalfedgeHandle h, const CollapseOptions
   }
   if (quality <= must_beat) return false;
   if (options.max_distance > 0 && distance2 > options.max_distance * options.max_distance) return false;
+  // OpenMesh's link test after the geometric ones: it costs more than they do
+  // (and most candidates fail them or lose to a better one). It is not const
+  // in OpenMesh, but only reads.
+  if (!const_cast<TriMesh&>(mesh).is_collapse_ok(h)) return false;
 
   auto normals_of = [&](FaceHandle f, Vec3& before, Vec3& after) {
     for (const ChangedFace& c : changed)

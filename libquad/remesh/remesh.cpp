@@ -161,14 +161,21 @@ class Remesher {
     double distance = std::numeric_limits<double>::infinity();
   };
 
-  // The T0 face nearest to p: first steps to nearer neighbours from the T0
-  // faces of `from` (cheap, and an upper bound of the distance), then, when
-  // `exact` (unless p is on T0) or when that bound is beyond the bar, the tree within it.
-  T0Hit nearest_t0(const Vec3& p, const std::array<VertexHandle, 3>& from, bool exact) const {
+  // The T0 faces of a triangle's vertices: where the search for the T0 face
+  // nearest to a point of it starts.
+  std::array<int, 3> t0_faces_of(const std::array<VertexHandle, 3>& vertex) const {
+    return {mesh_.property(vertex_t0_, vertex[0]), mesh_.property(vertex_t0_, vertex[1]),
+            mesh_.property(vertex_t0_, vertex[2])};
+  }
+
+  // The T0 face nearest to p: first steps to nearer neighbours from the
+  // nearest of the T0 faces `from` (-1: none; cheap, and an upper bound of the
+  // distance), then, when `exact` (unless p is on T0) or when that bound is
+  // beyond the bar, the tree within it.
+  T0Hit nearest_t0(const Vec3& p, const std::array<int, 3>& from, bool exact) const {
     constexpr int kMaxSteps = 32;
     T0Hit hit;
-    for (VertexHandle u : from) {
-      const int f = mesh_.property(vertex_t0_, u);
+    for (int f : from) {
       if (f < 0 || f == hit.face || !may_be_nearer(p, f, hit.distance)) continue;
       const double d = t0_face_distance(p, f);
       if (d < hit.distance) hit = {f, d};
@@ -218,14 +225,18 @@ class Remesher {
   bool triangle_fits_t0(const NewTriangle& t) const {
     constexpr int kFineSteps = 4;
     const std::array<Vec3, 3>& p = t.corner;
-    const T0Hit at_centroid = nearest_t0((p[0] + p[1] + p[2]) / 3, t.vertex, true);
+    const std::array<int, 3> vertex_faces = t0_faces_of(t.vertex);
+    const T0Hit at_centroid = nearest_t0((p[0] + p[1] + p[2]) / 3, vertex_faces, true);
     if (at_centroid.face < 0) return true;
     if (at_centroid.distance > collapse_.max_distance) return false;
     const Vec3 n = ((p[1] - p[0]) % (p[2] - p[0])).normalize_cond();
     if ((n | t0_normals_[at_centroid.face]) < cos_fit_) return false;
+    // The other samples start from the faces of the nearest vertices and the
+    // centroid's (fewer steps than from all three vertices' faces).
     double furthest = at_centroid.distance;
     for (int i = 0; i < 3; ++i) {
-      const double d = nearest_t0((p[i] + p[(i + 1) % 3]) / 2, t.vertex, false).distance;
+      const std::array<int, 3> from = {vertex_faces[i], vertex_faces[(i + 1) % 3], at_centroid.face};
+      const double d = nearest_t0((p[i] + p[(i + 1) % 3]) / 2, from, false).distance;
       if (d > collapse_.max_distance) return false;
       furthest = std::max(furthest, d);
     }
@@ -236,7 +247,9 @@ class Remesher {
         if (i == kFineSteps || j == kFineSteps || k == kFineSteps) continue;  // the corners
         if (i % 2 == 0 && j % 2 == 0 && k % 2 == 0) continue;                  // the midpoints, seen
         const Vec3 x = (i * p[0] + j * p[1] + k * p[2]) / kFineSteps;
-        if (nearest_t0(x, t.vertex, false).distance > collapse_.max_distance) return false;
+        const int nearest_vertex = i >= j && i >= k ? 0 : j >= k ? 1 : 2;
+        const std::array<int, 3> from = {vertex_faces[nearest_vertex], at_centroid.face, -1};
+        if (nearest_t0(x, from, false).distance > collapse_.max_distance) return false;
       }
     return true;
   }
