@@ -18,6 +18,7 @@ namespace lq {
 namespace {
 
 constexpr int kNone = QuadModel::kNone;
+constexpr double kFlat = 1e-9;  // |sj| below this is a flat quad, not an inverted one
 using Quad = std::array<VertexHandle, 4>;
 
 // The faces of a vertex between two cuts (curve, boundary or surface change
@@ -588,10 +589,17 @@ bool Regularizer::perform(const Candidate& c, Edit& edit, std::set<VertexHandle>
   return true;
 }
 
+// An operation whose region holds an inverted or folded quad would need the
+// relaxation to untangle it (the check wants every quad valid): that is the
+// smoothing's job, so it is not tried. A flat quad (sj 0 up to rounding) may go.
 bool Regularizer::apply(const Candidate& c) {
   std::vector<Edit> edits(1);
   std::set<VertexHandle> touched;
   if (!perform(c, edits[0], touched)) return false;
+  if (edits[0].before.min_sj < -kFlat) {
+    undo(edits);
+    return false;
+  }
   return finish(edits, touched, edits[0].before);
 }
 
@@ -603,6 +611,10 @@ bool Regularizer::apply_pair(const Candidate& first) {
   std::vector<Edit> edits(1);
   std::set<VertexHandle> touched;
   if (!perform(first, edits[0], touched)) return false;
+  if (edits[0].before.min_sj < -kFlat) {
+    undo(edits);
+    return false;
+  }
   std::vector<Candidate> next;
   for (VertexHandle v : touched)
     if (irregular(v)) candidates_at(v, next);  // an improving operation changes an irregular fan
