@@ -674,11 +674,12 @@ int Regularizer::sweep() {
     std::set<std::array<int, 4>> tried;
     Candidate c(Candidate::Rotate);
     bool done = false;
-    for (int n = 0; !done && n < options_.max_candidates && next_candidate(v, tried, -1, c); ++n) {
+    int n = 0;  // tries of single operations and pairs together
+    for (; !done && n < options_.max_candidates && next_candidate(v, tried, -1, c); ++n) {
       tried.insert(c.key);
       if ((done = apply(c))) count(c);
     }
-    for (int n = 0; !done && options_.lookahead && n < options_.max_candidates && next_candidate(v, tried, 0, c); ++n) {
+    for (; !done && options_.lookahead && n < options_.max_candidates && next_candidate(v, tried, 0, c); ++n) {
       tried.insert(c.key);
       done = apply_pair(c);
     }

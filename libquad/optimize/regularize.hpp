@@ -18,7 +18,8 @@ struct RegularizeOptions {
                               // no farther than before: no quad cuts across a fillet
   int relax_iterations = 4;   // centre-of-neighbours moves of the region's free surface
                               // vertices (projected onto T0) after each operation
-  int max_candidates = 8;     // operations tried per irregular vertex and sweep, best first
+  int max_candidates = 8;     // tries (single operations, then lookahead pairs) per irregular
+                              // vertex and sweep, best first
   int interior_weight = 2;    // an interior vertex's deviation counts this many times a curve or
                               // boundary fan's in the ranking: singularities may leave for a curve
   double feature_angle = 40;  // degrees: an edge whose quads' normals differ by more cuts fans like a
