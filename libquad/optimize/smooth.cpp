@@ -92,7 +92,7 @@ class Smoother {
   void rotate_edges();
   void split_low_quads();
   void jump_out_of_tangles();
-  void collapse_low_quads();
+  void collapse_low_quads(bool last);
 
   // Positions and projection hints, to revert a whole pass.
   struct Snapshot {
@@ -322,7 +322,7 @@ class Smoother {
   bool try_hexagon_fix(VertexHandle v, HalfedgeHandle shared, bool invalid_only);
   bool try_inner_quad_split(FaceHandle f);
   bool try_rotate_edge(HalfedgeHandle shared);
-  bool try_diagonal_collapse(FaceHandle f, VertexHandle gone);
+  bool try_diagonal_collapse(FaceHandle f, VertexHandle gone, bool with_ring);
   // A doublet: an interior surface vertex v with two quads (v, a, x, b) and
   // (v, b, y, a) of one surface; both become the quad (a, x, b, y).
   bool doublet(VertexHandle v, std::array<FaceHandle, 2>& faces, Quad& merged) const;
@@ -840,22 +840,26 @@ void Smoother::jump_out_of_tangles() {
 // where it is when it cannot move, else takes the best of its place, gone's
 // and their midpoint, and is optimised from there. Kept when the faces around
 // the merged vertex are less tangled than those of the two corners were; for
-// a tangled quad, else when optimising the ring (the other corners of those
-// faces) and kept again leaves the faces around them all less tangled (on a
-// strip of slivers kept alone cannot open the quads beside it). Else undone.
-bool Smoother::try_diagonal_collapse(FaceHandle f, VertexHandle gone) {
+// a tangled quad `with_ring`, else when optimising the ring (the other corners
+// of those faces) and kept again leaves the faces around them all less
+// tangled (on a strip of slivers kept alone cannot open the quads beside it).
+// Else undone.
+bool Smoother::try_diagonal_collapse(FaceHandle f, VertexHandle gone, bool with_ring) {
   const Quad q = quad(f);
   const int gone_corner = static_cast<int>(std::find(q.begin(), q.end(), gone) - q.begin());
   const VertexHandle kept = q[(gone_corner + 2) % 4];
   const VertexHandle side_a = q[(gone_corner + 1) % 4], side_b = q[(gone_corner + 3) % 4];
   if (mobility(gone).freedom != Freedom::Surface || quads_.has_copies(kept)) return false;
-  // The side corners keep one edge of the two they had to the diagonal; a free
-  // interior one with three becomes a doublet and is merged away, its third
-  // neighbour losing an edge too.
+  const Tangle own = tangle({f});
+  const bool tangled = own.inverted + own.folded > 0;
+  // The side corners keep one edge of the two they had to the diagonal; for a
+  // tangled quad, a free interior one with three becomes a doublet and is
+  // merged away, its third neighbour losing an edge too.
   std::vector<VertexHandle> doublets;
   for (VertexHandle side : {side_a, side_b}) {
     if (keeps_enough_edges(side)) continue;
-    if (mesh_.valence(side) != 3 || mesh_.is_boundary(side) || mobility(side).freedom != Freedom::Surface)
+    if (!tangled || mesh_.valence(side) != 3 || mesh_.is_boundary(side) ||
+        mobility(side).freedom != Freedom::Surface)
       return false;
     for (auto w : mesh_.vv_range(side))
       if (w != gone && w != kept && !keeps_enough_edges(w)) return false;
@@ -881,8 +885,6 @@ bool Smoother::try_diagonal_collapse(FaceHandle f, VertexHandle gone) {
     if (std::set<VertexHandle>(merged.begin(), merged.end()).size() != 4) return false;
     new_quads.push_back(merged);
   }
-  const Tangle own = tangle({f});
-  const bool tangled = own.inverted + own.folded > 0;
   std::set<FaceHandle> region(old_faces.begin(), old_faces.end());
   for (FaceHandle g : faces_around(kept)) region.insert(g);
   std::set<VertexHandle> ring;
@@ -953,7 +955,7 @@ bool Smoother::try_diagonal_collapse(FaceHandle f, VertexHandle gone) {
   bool accept = tangle(merged).better_than(before);
   // The faces around the ring, after the merge.
   std::vector<FaceHandle> wide_merged;
-  if (!accept && tangled) {
+  if (!accept && tangled && with_ring) {
     std::set<FaceHandle> faces(merged.begin(), merged.end());
     for (VertexHandle v : ring)
       for (FaceHandle g : faces_around(v)) faces.insert(g);
@@ -991,12 +993,15 @@ bool Smoother::try_diagonal_collapse(FaceHandle f, VertexHandle gone) {
 
 // Diagonal collapses at every quad still tangled (inverted, or folded over
 // T0) or below collapse_below (a needle: two opposite corners nearly on each
-// other), its shorter diagonal first, a bounded number of sweeps.
-void Smoother::collapse_low_quads() {
+// other), its shorter diagonal first, a bounded number of sweeps. The `last`
+// pass, after the inner-quad split and the jumps, takes only the quads still
+// tangled, and optimises their rings too: earlier, the ring would trade
+// tangles that the split and the jumps fix better for thin valid quads.
+void Smoother::collapse_low_quads(bool last) {
   update_reference_normals();
   auto tangled = [&](FaceHandle f) {
     const Tangle t = tangle({f});
-    return t.inverted + t.folded > 0 || t.min_sj < options_.collapse_below;
+    return t.inverted + t.folded > 0 || (!last && t.min_sj < options_.collapse_below);
   };
   for (int round = 0; round < options_.untangle_rounds; ++round) {
     std::vector<FaceHandle> candidates;
@@ -1013,7 +1018,7 @@ void Smoother::collapse_low_quads() {
       for (int gone : {shorter, shorter + 2, 1 - shorter, 3 - shorter}) {
         const FaceHandle current = face_from(q[0], q[1]);
         if (!current.is_valid()) break;
-        if (try_diagonal_collapse(current, q[gone])) {
+        if (try_diagonal_collapse(current, q[gone], last)) {
           ++collapsed;
           break;
         }
@@ -1157,9 +1162,10 @@ void smooth_quads(QuadModel& quads, const Model& t0, const SmoothOptions& option
     smoother.rotate_edges();
     smoother.untangle();
     smoother.jump_out_of_tangles();
-    smoother.collapse_low_quads();
+    smoother.collapse_low_quads(false);
     smoother.split_low_quads();
     smoother.jump_out_of_tangles();
+    smoother.collapse_low_quads(true);
     smoother.fix_flat_quads(true);
   }
   smoother.update_reference_normals();
