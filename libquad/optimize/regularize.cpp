@@ -311,7 +311,7 @@ class Regularizer {
   bool apply_pair(const Candidate& first);
   static bool is_doublet(const Candidate& c) { return c.kind == Candidate::Collapse && c.k == 2; }
   void count(const Candidate& c);
-  bool next_candidate(VertexHandle v, const std::set<std::array<int, 4>>& tried, int max_delta, Candidate& best) const;
+  void resolve(Candidate& c) const;
   std::set<VertexHandle> region_of(const std::set<VertexHandle>& touched) const {
     std::set<VertexHandle> region = touched;
     for (VertexHandle v : touched)
@@ -644,21 +644,22 @@ void Regularizer::count(const Candidate& c) {
   }
 }
 
-// The best untried candidate at v whose deviation change is at most max_delta
-// (0 for a doublet when max_delta is -1), or none. A failed operation is
-// undone with new faces: the candidates are listed again after it, and the
-// ones tried are known by their vertices.
-bool Regularizer::next_candidate(VertexHandle v, const std::set<std::array<int, 4>>& tried, int max_delta,
-                                 Candidate& best) const {
-  if (mesh_.status(v).deleted() || !irregular(v)) return false;
-  std::vector<Candidate> candidates;
-  candidates_at(v, candidates);
-  bool found = false;
-  for (const Candidate& c : candidates) {
-    const int allowed = max_delta < 0 && is_doublet(c) ? 0 : max_delta;
-    if (c.delta <= allowed && !tried.count(c.key) && (!found || c.delta < best.delta)) best = c, found = true;
+// A candidate's handles again from its vertex indices: an undone operation
+// restores topology and positions exactly, but under new face and halfedge
+// handles, so the list of a vertex stays right and is made once per visit.
+void Regularizer::resolve(Candidate& c) const {
+  const auto vertex = [](int i) { return VertexHandle(i); };
+  switch (c.kind) {
+    case Candidate::Rotate: c.h = mesh_.find_halfedge(vertex(c.key[2]), vertex(c.key[1])); break;
+    case Candidate::Split: c.h = mesh_.find_halfedge(vertex(c.key[1]), vertex(c.key[2])); break;
+    case Candidate::Collapse:
+      for (auto f : mesh_.vf_range(vertex(c.key[1]))) {
+        const Quad q = quad(f);
+        for (int i = 0; i < 4; ++i)
+          if (q[i].idx() == c.key[1] && q[(i + 2) % 4].idx() == c.key[2]) c.f = f, c.gone = i;
+      }
+      break;
   }
-  return found;
 }
 
 int Regularizer::sweep() {
@@ -667,20 +668,33 @@ int Regularizer::sweep() {
     if (irregular(v)) targets.push_back(v);
   int accepted = 0;
   dirty_.resize(mesh_.n_vertices(), 1);
+  std::vector<Candidate> candidates;
   for (VertexHandle v : targets) {
     // A vertex where everything failed is tried again only when an operation nearby was kept.
     if (!dirty_[v.idx()]) continue;
     dirty_[v.idx()] = 0;
-    std::set<std::array<int, 4>> tried;
-    Candidate c(Candidate::Rotate);
+    if (mesh_.status(v).deleted() || !irregular(v)) continue;
+    candidates.clear();
+    candidates_at(v, candidates);
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.delta < b.delta; });
+    // Best first: single operations that lower the deviation (a doublet's may
+    // keep it), then deviation-neutral ones as lookahead pairs; one budget of tries.
+    std::vector<char> tried(candidates.size(), 0);
     bool done = false;
-    int n = 0;  // tries of single operations and pairs together
-    for (; !done && n < options_.max_candidates && next_candidate(v, tried, -1, c); ++n) {
-      tried.insert(c.key);
+    int n = 0;
+    for (std::size_t i = 0; i < candidates.size() && !done && n < options_.max_candidates; ++i) {
+      Candidate& c = candidates[i];
+      if (c.delta > (is_doublet(c) ? 0 : -1)) continue;
+      tried[i] = 1, ++n;
+      resolve(c);
       if ((done = apply(c))) count(c);
     }
-    for (; !done && options_.lookahead && n < options_.max_candidates && next_candidate(v, tried, 0, c); ++n) {
-      tried.insert(c.key);
+    for (std::size_t i = 0; i < candidates.size() && options_.lookahead && !done && n < options_.max_candidates; ++i) {
+      Candidate& c = candidates[i];
+      if (tried[i] || c.delta > 0) continue;
+      ++n;
+      resolve(c);
       done = apply_pair(c);
     }
     accepted += done;
