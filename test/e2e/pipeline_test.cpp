@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <dirent.h>
 #include <fstream>
 #include <map>
 #include <set>
@@ -16,27 +15,12 @@
 #include "core/error.hpp"
 #include "core/shapes.hpp"
 #include "pipeline/pipeline.hpp"
+#include "test_support.hpp"
 
 using namespace lq;
+using namespace lq::testing;
 
 namespace {
-
-// Number of sheets (mesh edge copies) of every model edge of every curve.
-template <class Mesh>
-std::map<int, std::set<int>> sheets_per_curve(const ModelT<Mesh>& model) {
-  std::map<std::pair<int, int>, int> copies;
-  std::map<std::pair<int, int>, int> curve_of;
-  for (auto e : model.mesh.edges()) {
-    if (e.deleted() || !model.is_curve(e)) continue;
-    int a = model.model_vertex(e.v0()), b = model.model_vertex(e.v1());
-    if (a > b) std::swap(a, b);
-    ++copies[{a, b}];
-    curve_of[{a, b}] = model.curve(e);
-  }
-  std::map<int, std::set<int>> out;
-  for (const auto& [edge, n] : copies) out[curve_of[edge]].insert(n);
-  return out;
-}
 
 struct Meshed {
   Model input;
@@ -110,20 +94,6 @@ void check_bars(const Meshed& m, const std::string& name, Bars bars = {}) {
   }
 }
 
-std::vector<std::string> models_in(const std::string& folder) {
-  std::vector<std::string> files;
-  if (DIR* dir = opendir(folder.c_str())) {
-    while (dirent* entry = readdir(dir)) {
-      const std::string name = entry->d_name;
-      for (const char* ext : {".stl", ".obj", ".msh", ".off", ".ply"})
-        if (name.size() > 4 && name.compare(name.size() - 4, 4, ext) == 0) files.push_back(folder + "/" + name);
-    }
-    closedir(dir);
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream s;
@@ -172,13 +142,13 @@ struct OpenWork {
 // Every dev model, held to every bar except the open work listed; a listed
 // model must still mesh all-quad, and a warning says when it passes.
 void check_dev_models(Method method, const OpenWork& open) {
-  const auto files = models_in(LQ_DEV_MODELS);
+  const auto files = dev_models();
   if (files.empty()) {
     WARN("dev models absent: skipped");
     return;
   }
   for (const std::string& path : files) {
-    const std::string name = path.substr(path.find_last_of('/') + 1);
+    const std::string name = file_name(path);
     Bars bars;
     bars.validity = !open.validity.count(name);
     bars.distance = !open.distance.count(name);

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <dirent.h>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -19,25 +18,12 @@
 #include "core/build.hpp"
 #include "field/field_records.hpp"
 #include "io/model_io.hpp"
+#include "test_support.hpp"
 
 using namespace lq;
+using lq::testing::dev_models;
 
 namespace {
-
-std::vector<std::string> dev_models() {
-  std::vector<std::string> paths;
-  DIR* dir = opendir(LQ_DEV_MODELS);
-  if (!dir) return paths;
-  while (dirent* entry = readdir(dir)) {
-    const std::string name = entry->d_name;
-    const std::size_t dot = name.rfind('.');
-    const std::string ext = dot == std::string::npos ? "" : name.substr(dot);
-    if (ext == ".obj" || ext == ".stl" || ext == ".msh") paths.push_back(std::string(LQ_DEV_MODELS) + "/" + name);
-  }
-  closedir(dir);
-  std::sort(paths.begin(), paths.end());
-  return paths;
-}
 
 std::string quote(const std::string& s) { return "'" + s + "'"; }
 

@@ -5,33 +5,15 @@
 
 #include <algorithm>
 #include <chrono>
-#include <dirent.h>
 #include <string>
 
 #include "io/model_io.hpp"
 #include "pipeline/pipeline.hpp"
 #include "points_checks.hpp"
+#include "test_support.hpp"
 
 using namespace lq;
-
-namespace {
-
-std::vector<std::string> dev_models() {
-  std::vector<std::string> paths;
-  DIR* dir = opendir(LQ_DEV_MODELS);
-  if (!dir) return paths;
-  while (dirent* entry = readdir(dir)) {
-    const std::string name = entry->d_name;
-    const std::size_t dot = name.rfind('.');
-    const std::string ext = dot == std::string::npos ? "" : name.substr(dot);
-    if (ext == ".obj" || ext == ".stl" || ext == ".msh") paths.push_back(std::string(LQ_DEV_MODELS) + "/" + name);
-  }
-  closedir(dir);
-  std::sort(paths.begin(), paths.end());
-  return paths;
-}
-
-}  // namespace
+using lq::testing::dev_models;
 
 TEST_CASE("points on the dev models", "[points][dev]") {
   const std::vector<std::string> models = dev_models();

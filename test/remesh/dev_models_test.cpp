@@ -8,7 +8,6 @@
 
 #include <cstdio>
 #include <ctime>
-#include <dirent.h>
 #include <string>
 
 #include "core/error.hpp"
@@ -17,26 +16,13 @@
 #include "io/model_io.hpp"
 #include "pipeline/pipeline.hpp"
 #include "remesh_checks.hpp"
+#include "test_support.hpp"
 
 using namespace lq;
 using namespace lq::remesh_test;
+using lq::testing::dev_models;
 
 namespace {
-
-std::vector<std::string> dev_models() {
-  std::vector<std::string> paths;
-  DIR* dir = opendir(LQ_DEV_MODELS);
-  if (!dir) return paths;
-  while (dirent* entry = readdir(dir)) {
-    const std::string name = entry->d_name;
-    const std::size_t dot = name.rfind('.');
-    const std::string ext = dot == std::string::npos ? "" : name.substr(dot);
-    if (ext == ".obj" || ext == ".stl" || ext == ".msh") paths.push_back(name);
-  }
-  closedir(dir);
-  std::sort(paths.begin(), paths.end());
-  return paths;
-}
 
 // A model's figures that the strict test case below holds every model to.
 struct DevRecord {
@@ -50,10 +36,11 @@ std::vector<DevRecord> remesh_dev_models(const std::vector<std::string>& models,
   std::vector<DevRecord> records;
   std::printf("%-32s %8s %8s %8s %9s %7s %6s %10s %9s %9s %6s %8s\n", "model", "T0 v", "points", "T1 v", "removed",
               "passes", "s", "us/vertex", "H 1->0 %", "H 0->1 %", "folds", "right %");
-  for (const std::string& name : models) {
+  for (const std::string& path : models) {
+    const std::string name = lq::testing::file_name(path);
     Model t0;
     try {
-      t0 = read_model<TriMesh>(std::string(LQ_DEV_MODELS) + "/" + name);
+      t0 = read_model<TriMesh>(path);
     } catch (const InputError& e) {
       WARN(name << " skipped, unreadable: " << e.what());
       continue;

@@ -16,8 +16,11 @@
 #include "quality/quality.hpp"
 #include "quality/triangle_tree.hpp"
 #include "remesh/remesh.hpp"
+#include "test_support.hpp"
 
 namespace lq::remesh_test {
+
+using lq::testing::sheets_per_curve;
 
 inline Model classified(const MeshSoup& soup) {
   Model model = build_model<TriMesh>(soup);
@@ -143,21 +146,6 @@ inline int folded_triangles(const TriMesh& t0, const TriMesh& t1) {
     folded += agrees ? 0 : 1;
   }
   return folded;
-}
-
-// Per curve: the numbers of sheets (copies of a curve edge) found along it.
-inline std::map<int, std::set<int>> sheets_per_curve(const Model& model) {
-  std::map<std::pair<int, int>, int> copies, curve_of;
-  for (auto e : model.mesh.edges()) {
-    if (e.deleted() || !model.is_curve(e)) continue;
-    const int a = model.model_vertex(e.v0()), b = model.model_vertex(e.v1());
-    const std::pair<int, int> key(std::min(a, b), std::max(a, b));
-    ++copies[key];
-    curve_of[key] = model.curve(e);
-  }
-  std::map<int, std::set<int>> sheets;
-  for (const auto& [edge, n] : copies) sheets[curve_of[edge]].insert(n);
-  return sheets;
 }
 
 struct Expectations {
