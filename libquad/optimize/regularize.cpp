@@ -300,7 +300,8 @@ class Regularizer {
   std::vector<FaceHandle> add_quads(const std::vector<Quad>& quads, const std::vector<int>& surfaces, int seed,
                                     const std::map<std::pair<int, int>, EdgeMarks>& marks);
   bool replace(Edit& edit, const std::vector<FaceHandle>& old_faces, const std::vector<Quad>& new_quads);
-  void move(Edit& edit, VertexHandle v, const Vec3& p);
+  // Moves v to p, onto its T0 surface when `project`.
+  void move(Edit& edit, VertexHandle v, const Vec3& p, bool project = true);
   void undo(Edit& edit);
   void undo(std::vector<Edit>& edits) {
     for (auto it = edits.rbegin(); it != edits.rend(); ++it) undo(*it);
@@ -461,10 +462,10 @@ bool Regularizer::replace(Edit& edit, const std::vector<FaceHandle>& old_faces, 
   return false;
 }
 
-void Regularizer::move(Edit& edit, VertexHandle v, const Vec3& p) {
+void Regularizer::move(Edit& edit, VertexHandle v, const Vec3& p, bool project) {
   edit.old_points.push_back({v, mesh_.point(v)});
   edit.old_hints.push_back({v, hint(v)});
-  mesh_.set_point(v, projector_.onto_surface(p, quads_.surface(*mesh_.vf_range(v).begin()), hint(v)));
+  mesh_.set_point(v, project ? projector_.onto_surface(p, quads_.surface(*mesh_.vf_range(v).begin()), hint(v)) : p);
 }
 
 void Regularizer::undo(Edit& edit) {
@@ -480,7 +481,10 @@ void Regularizer::undo(Edit& edit) {
 // Relaxes the free vertices of the region (touched and their neighbours) and
 // keeps the edit when the region is unfolded, its minimum sj is at least
 // min(before, floor_) and its quads' centroids stay within the allowance of
-// T0 or no farther than before.
+// T0 or no farther than before. Only the last relaxation projects onto T0 (the
+// moves are a fraction of an edge: the region stays near it in between), and
+// the plain sj of the region's quads is checked before the fold and offset
+// checks, which project their centroids: most operations fail it.
 bool Regularizer::finish(std::vector<Edit>& edits, const std::set<VertexHandle>& touched,
                          const RegionQuality& before) {
   std::set<VertexHandle> region = region_of(touched);
@@ -492,11 +496,24 @@ bool Regularizer::finish(std::vector<Edit>& edits, const std::set<VertexHandle>&
       Vec3 centre(0, 0, 0);
       int neighbours = 0;
       for (auto w : mesh_.vv_range(v)) centre += mesh_.point(w), ++neighbours;
-      move(edits.back(), v, centre / neighbours);
+      move(edits.back(), v, centre / neighbours, iteration + 1 == options_.relax_iterations);
     }
-  const RegionQuality after = quality(faces_around(region));
-  if (after.min_sj > 0 && after.min_sj >= std::min(before.min_sj, floor_) &&
-      after.offset <= std::max(before.offset, offset_allowance_)) {
+  const std::set<FaceHandle> faces = faces_around(region);
+  const double required = std::min(before.min_sj, floor_);
+  const auto plain_sj_passes = [&] {
+    for (FaceHandle f : faces) {
+      const Quad q = quad(f);
+      const double sj = scaled_jacobian(mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3]));
+      if (sj <= 0 || sj < required) return false;
+    }
+    return true;
+  };
+  bool kept = plain_sj_passes();
+  if (kept) {
+    const RegionQuality after = quality(faces);
+    kept = after.min_sj > 0 && after.min_sj >= required && after.offset <= std::max(before.offset, offset_allowance_);
+  }
+  if (kept) {
     for (const Edit& edit : edits)
       if (edit.gone.is_valid()) mesh_.delete_vertex(edit.gone, false);
     // The candidates and checks of the vertices two rings around changed.
