@@ -16,7 +16,7 @@ struct RegularizeOptions {
   double offset_rel = 5e-4;   // a region's quad centroids may end this far from T0 (times T0's
                               // bounding-box diagonal: a quarter of the 0.2% distance bar), or
                               // no farther than before: no quad cuts across a fillet
-  int relax_iterations = 4;   // centre-of-neighbours moves of the region's free surface
+  int relax_iterations = 2;   // centre-of-neighbours moves of the region's free surface
                               // vertices (projected onto T0) after each operation
   int max_candidates = 8;     // tries (single operations, then lookahead pairs) per irregular
                               // vertex and sweep, best first
