@@ -241,7 +241,7 @@ class Regularizer {
     double min_sj = std::numeric_limits<double>::max();
     double offset = 0;
   };
-  RegionQuality quality(const std::set<FaceHandle>& faces) {
+  RegionQuality quality(const std::vector<FaceHandle>& faces) {
     RegionQuality q;
     for (FaceHandle f : faces) {
       q.min_sj = std::min(q.min_sj, face_sj(f));
@@ -249,12 +249,12 @@ class Regularizer {
     }
     return q;
   }
-  std::set<FaceHandle> faces_around(const std::set<VertexHandle>& vertices) const {
-    std::set<FaceHandle> faces;
+  std::vector<FaceHandle> faces_around(const std::vector<VertexHandle>& vertices) const {
+    std::vector<FaceHandle> faces;
     for (VertexHandle v : vertices)
       if (!mesh_.status(v).deleted())
-        for (auto f : mesh_.vf_range(v)) faces.insert(f);
-    return faces;
+        for (auto f : mesh_.vf_range(v)) faces.push_back(f);
+    return sorted_unique(std::move(faces));
   }
   // The T0 triangle nearest a face's centroid (a search hint) and its normal there.
   struct FaceT0 {
@@ -313,11 +313,20 @@ class Regularizer {
   static bool is_doublet(const Candidate& c) { return c.kind == Candidate::Collapse && c.k == 2; }
   void count(const Candidate& c);
   void resolve(Candidate& c) const;
-  std::set<VertexHandle> region_of(const std::set<VertexHandle>& touched) const {
-    std::set<VertexHandle> region = touched;
-    for (VertexHandle v : touched)
-      for (auto w : mesh_.vv_range(v)) region.insert(w);
-    return region;
+  // The vertices and their neighbours. Regions are sorted vectors: they are
+  // made for every try, and sets cost more in allocations than the checks.
+  template <class Vertices>
+  std::vector<VertexHandle> region_of(const Vertices& vertices) const {
+    std::vector<VertexHandle> region(vertices.begin(), vertices.end());
+    for (VertexHandle v : vertices)
+      for (auto w : mesh_.vv_range(v)) region.push_back(w);
+    return sorted_unique(std::move(region));
+  }
+  template <class Handle>
+  static std::vector<Handle> sorted_unique(std::vector<Handle> handles) {
+    std::sort(handles.begin(), handles.end());
+    handles.erase(std::unique(handles.begin(), handles.end()), handles.end());
+    return handles;
   }
 
   QuadModel& quads_;
@@ -487,7 +496,7 @@ void Regularizer::undo(Edit& edit) {
 // checks, which project their centroids: most operations fail it.
 bool Regularizer::finish(std::vector<Edit>& edits, const std::set<VertexHandle>& touched,
                          const RegionQuality& before) {
-  std::set<VertexHandle> region = region_of(touched);
+  const std::vector<VertexHandle> region = region_of(touched);
   std::vector<VertexHandle> movers;
   for (VertexHandle v : region)
     if (!mesh_.status(v).deleted() && free(v)) movers.push_back(v);
@@ -498,7 +507,7 @@ bool Regularizer::finish(std::vector<Edit>& edits, const std::set<VertexHandle>&
       for (auto w : mesh_.vv_range(v)) centre += mesh_.point(w), ++neighbours;
       move(edits.back(), v, centre / neighbours, iteration + 1 == options_.relax_iterations);
     }
-  const std::set<FaceHandle> faces = faces_around(region);
+  const std::vector<FaceHandle> faces = faces_around(region);
   const double required = std::min(before.min_sj, floor_);
   const auto plain_sj_passes = [&] {
     for (FaceHandle f : faces) {
