@@ -21,6 +21,16 @@ constexpr int kNone = QuadModel::kNone;
 constexpr double kFlat = 1e-9;  // |sj| below this is a flat quad, not an inverted one
 using Quad = std::array<VertexHandle, 4>;
 
+// Whether the few handles of an operation are all different (no allocation:
+// this runs for every candidate).
+template <std::size_t N>
+bool distinct(const std::array<VertexHandle, N>& handles) {
+  for (std::size_t i = 0; i < N; ++i)
+    for (std::size_t j = i + 1; j < N; ++j)
+      if (handles[i] == handles[j]) return false;
+  return true;
+}
+
 // The faces of a vertex between two cuts (curve, boundary or surface change
 // edges), or all of them for an interior vertex, and the count that is regular
 // there: 4 inside, the fan angle over 90 degrees (at least 1) on a cut.
@@ -356,7 +366,7 @@ bool Regularizer::rotation(HalfedgeHandle shared, std::array<VertexHandle, 6>& H
   h = mesh_.next_halfedge_handle(mesh_.opposite_halfedge_handle(shared));
   H[4] = mesh_.to_vertex_handle(h);
   H[5] = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h));
-  return std::set<VertexHandle>(H.begin(), H.end()).size() == 6;
+  return distinct(H);
 }
 
 // Every operation that involves v, with its deviation change: rotations of the
@@ -366,10 +376,12 @@ bool Regularizer::rotation(HalfedgeHandle shared, std::array<VertexHandle, 6>& H
 void Regularizer::candidates_at(VertexHandle v, std::vector<Candidate>& out) const {
   const bool v_interior = interior(v);
   const int n = static_cast<int>(mesh_.valence(v));
-  std::set<EdgeHandle> edges;
+  std::vector<EdgeHandle> edges;  // seen: the edges v's quads share
   for (auto f : mesh_.vf_range(v)) {
     for (auto h : mesh_.fh_range(f)) {
-      if (!edges.insert(mesh_.edge_handle(h)).second) continue;
+      const EdgeHandle e = mesh_.edge_handle(h);
+      if (std::find(edges.begin(), edges.end(), e) != edges.end()) continue;
+      edges.push_back(e);
       std::array<VertexHandle, 6> H;
       if (!rotation(h, H)) continue;
       const FaceHandle q = mesh_.face_handle(h), other = mesh_.opposite_face_handle(h);
@@ -569,7 +581,7 @@ bool Regularizer::perform(const Candidate& c, Edit& edit, std::set<VertexHandle>
         old_faces.push_back(g);
         Quad merged = quad(g);
         std::replace(merged.begin(), merged.end(), gone, kept);
-        if (std::set<VertexHandle>(merged.begin(), merged.end()).size() != 4) return false;
+        if (!distinct(merged)) return false;
         new_quads.push_back(merged);
       }
       break;
