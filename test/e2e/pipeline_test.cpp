@@ -166,13 +166,14 @@ void check_dev_models(Method method, const OpenWork& open) {
 }  // namespace
 
 TEST_CASE("dev models mesh to valid all-quad meshes: frontal method", "[e2e][dev]") {
-  // Open work of the remesh and quality issues: on these models pairing T1
-  // leaves quads that smoothing does not untangle (poorly right-angled T1 near
-  // high-valence vertices), and beetle, a defective model, deviates from T0
-  // beyond the bar and does not reproduce the sheets along two non-manifold
-  // curves (as under the direct method).
+  // Open work of the bipartite and quality issues: on thingi 138207 one quad
+  // among needles in a flat strip along curves stays inverted (smoothing may
+  // only collapse free surface corners), and beetle, a defective model,
+  // deviates from T0 beyond the bar and does not reproduce the sheets along two
+  // non-manifold curves (its T1 does: pairing or smoothing loses them, as
+  // under the direct method).
   OpenWork open;
-  open.validity = {"bad_c3d_beetle.obj", "bad_thingi10k_138207.stl"};
+  open.validity = {"bad_thingi10k_138207.stl"};
   open.distance = {"bad_c3d_beetle.obj"};
   open.topology = {"bad_c3d_beetle.obj"};
   check_dev_models(Method::frontal, open);
@@ -180,10 +181,10 @@ TEST_CASE("dev models mesh to valid all-quad meshes: frontal method", "[e2e][dev
 
 TEST_CASE("dev models mesh to valid all-quad meshes: direct method", "[e2e][dev]") {
   // Open work of the bipartite issue: the direct pairing of the refined input
-  // still leaves quads with sj <= 0 on these (forced flat configurations and
-  // folds of the refined triangulation that smoothing does not undo).
+  // still leaves one bow tie on thingi 73342 (refined slivers that smoothing
+  // does not undo).
   OpenWork open;
-  open.validity = {"bad_thingi10k_73342.stl", "cad_gmsh_t13_data.stl"};
+  open.validity = {"bad_thingi10k_73342.stl"};
   // beetle's refined T0 does not reproduce the sheets along two of its
   // non-manifold curves, and is 0.6% of the diagonal away from T0.
   open.distance = {"bad_c3d_beetle.obj"};
