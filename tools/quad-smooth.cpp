@@ -1,4 +1,5 @@
-// quad-smooth IN -o OUT [--ref T0]: repositioning, projection, cleanup.
+// quad-smooth IN -o OUT [--ref T0]: repositioning, projection, cleanup, then
+// the topological optimisation (fewer irregular vertices).
 #include <iostream>
 
 #include "pipeline/cli.hpp"
@@ -8,7 +9,7 @@ int main(int argc, char** argv) {
   return lq::cli::run("quad-smooth", [&] {
     std::vector<lq::cli::Flag> flags = lq::cli::common_flags();
     flags.push_back({"--ref", "T0", "surface to project onto (default: the input quads' own surface)"});
-    for (const lq::cli::Flag& f : lq::cli::smooth_flags()) flags.push_back(f);
+    for (const lq::cli::Flag& f : lq::cli::optimize_flags()) flags.push_back(f);
     lq::cli::CommandLine cmd("quad-smooth", "[IN] [-o OUT] [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;
     lq::QuadModel quads = lq::cli::read_input<lq::PolyMesh>(cmd, cmd.input());
@@ -19,7 +20,10 @@ int main(int argc, char** argv) {
     } else {
       reference = lq::reference_surface(quads);
     }
-    lq::smooth_quads(quads, reference, lq::cli::smooth_options(cmd));
+    const lq::cli::OptimizeOptions options = lq::cli::optimize_options(cmd);
+    lq::smooth_quads(quads, reference, options.smooth);
+    lq::compact(quads);
+    lq::regularize_quads(quads, reference, options.regularize);
     lq::compact(quads);
     lq::cli::write_output(cmd, quads);
     return 0;

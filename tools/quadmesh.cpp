@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
     flags.push_back({"--alpha", "A", "exclusion square of a point: A times h (default 0.75)"});
     flags.push_back({"--relax", "N", "relaxation sweeps of the surface points in their cross frame (default 0)"});
     flags.push_back({"--seed", "S", "seed of the random labels (default 1)"});
-    for (const lq::cli::Flag& f : lq::cli::smooth_flags()) flags.push_back(f);
+    for (const lq::cli::Flag& f : lq::cli::optimize_flags()) flags.push_back(f);
     lq::cli::CommandLine cmd("quadmesh", "IN -o OUT [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;
     if (cmd.positional().empty()) throw lq::cli::UsageError("no input file (see --help)");
@@ -27,7 +27,9 @@ int main(int argc, char** argv) {
     options.points.alpha = cmd.number("--alpha", options.points.alpha);
     options.points.relax_iterations = cmd.integer("--relax", options.points.relax_iterations);
     options.pair.seed = static_cast<unsigned>(cmd.integer("--seed", static_cast<int>(options.pair.seed)));
-    options.smooth = lq::cli::smooth_options(cmd);
+    const lq::cli::OptimizeOptions optimize = lq::cli::optimize_options(cmd);
+    options.smooth = optimize.smooth;
+    options.regularize = optimize.regularize;
 
     lq::cli::ProgressLine progress(cmd);
     options.progress = std::ref(progress);

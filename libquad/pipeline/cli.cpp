@@ -106,26 +106,30 @@ ClassifyOptions classify_options(const CommandLine& cmd) {
   return options;
 }
 
-std::vector<Flag> smooth_flags() {
+std::vector<Flag> optimize_flags() {
   return {
-      {"--optimize", "L", "0: pairing's quads as they are; 1: one smoothing pass and cleanup (default); "
-                          "2: thorough: up to 4 passes, each kept only when it keeps the minimum sj"},
+      {"--optimize", "L",
+       "0: pairing's quads as they are; 1: smoothing, cleanup, then fewer irregular vertices by local "
+       "operations (default); 2: thorough: up to 4 smoothing passes, each kept only when it keeps the "
+       "minimum sj, and twice the topological sweeps"},
       {"--iterations", "N", "smoothing passes (default: 1, or 4 with --optimize 2)"},
   };
 }
 
-SmoothOptions smooth_options(const CommandLine& cmd) {
-  SmoothOptions options;
+OptimizeOptions optimize_options(const CommandLine& cmd) {
+  OptimizeOptions options;
   const int level = cmd.integer("--optimize", 1);
   if (level < 0 || level > 2) throw UsageError("--optimize: 0, 1 or 2, not " + cmd.text("--optimize"));
   if (level == 0) {
-    options.iterations = 0;
-    options.cleanup = false;
+    options.smooth.iterations = 0;
+    options.smooth.cleanup = false;
+    options.regularize.sweeps = 0;
   } else if (level == 2) {
     constexpr int kThoroughPasses = 4;
-    options.iterations = kThoroughPasses;
+    options.smooth.iterations = kThoroughPasses;
+    options.regularize.sweeps *= 2;
   }
-  options.iterations = cmd.integer("--iterations", options.iterations);
+  options.smooth.iterations = cmd.integer("--iterations", options.smooth.iterations);
   return options;
 }
 

@@ -12,6 +12,7 @@
 #include "classify/classify.hpp"
 #include "core/model.hpp"
 #include "core/stopwatch.hpp"
+#include "optimize/regularize.hpp"
 #include "optimize/smooth.hpp"
 
 namespace lq::cli {
@@ -68,8 +69,12 @@ ClassifyOptions classify_options(const CommandLine& cmd);
 
 // The optimisation flags of quadmesh and quad-smooth: --optimize L (0 none,
 // 1 fast, 2 thorough) and --iterations N (smoothing passes; overrides L's).
-std::vector<Flag> smooth_flags();
-SmoothOptions smooth_options(const CommandLine& cmd);
+std::vector<Flag> optimize_flags();
+struct OptimizeOptions {
+  SmoothOptions smooth;
+  RegularizeOptions regularize;
+};
+OptimizeOptions optimize_options(const CommandLine& cmd);
 
 // Classifies a tool's input with classify_options(cmd) unless its sidecar
 // says it already is.

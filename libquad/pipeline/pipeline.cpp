@@ -182,16 +182,21 @@ QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats
     uniform = {options.size.size, options.size.size_rel, options.size.quads};
   }
 
-  starts("quad", frontal ? 0.55 : 0.05);
+  starts("quad", frontal ? 0.5 : 0.05);
   QuadModel quads = pair_stage(model, uniform, options.pair, &stats.pair);
   stats.steiner_points = stats.pair.steiner_points + stats.pair.curve_steiner_points;
   stats.time.push_back({"quad", watch.lap()});
 
   quads = handoff(quads);
-  starts("optimize", frontal ? 0.65 : 0.4);
+  starts("optimize", frontal ? 0.6 : 0.35);
   smooth_quads(quads, t0, options.smooth);
   compact(quads);
   stats.time.push_back({"optimize", watch.lap()});
+
+  starts("regularize", frontal ? 0.75 : 0.65);
+  stats.regularize = regularize_quads(quads, t0, options.regularize);
+  compact(quads);
+  stats.time.push_back({"regularize", watch.lap()});
 
   stats.output_vertices = quads.num_model_vertices;
   for (auto f : quads.mesh.faces()) (f.valence() == 4 ? stats.quads : stats.non_quads)++;
@@ -226,12 +231,14 @@ std::string stats_json(const Stats& s) {
       << p.rejected_exclusion + p.rejected_left_surface + p.rejected_walk
       << ", \"mean_walk_triangles\": " << p.mean_walk_triangles() << ", \"originals\": " << r.originals
       << ", \"originals_removed\": " << r.originals_removed << ", \"removed_fraction\": " << r.removed_fraction()
-      << ", \"label_flips\": " << s.pair.label_flips << "},\n";
+      << ", \"label_flips\": " << s.pair.label_flips << ", \"irregular_before_regularize\": "
+      << s.regularize.irregular_before << ", \"irregular_after_regularize\": " << s.regularize.irregular_after
+      << "},\n";
   if (s.has_quality) out << "  \"quality\": {" << quality_json_fields(s.quality) << "},\n";
   // Every stage key is present; stages this build does not run count 0 s.
   out << "  \"time_s\": {";
   double total = 0;
-  for (const char* stage : {"read", "classify", "field", "points", "remesh", "quad", "optimize", "write"}) {
+  for (const char* stage : {"read", "classify", "field", "points", "remesh", "quad", "optimize", "regularize", "write"}) {
     double seconds = 0;
     for (const auto& [name, t] : s.time)
       if (name == stage) seconds += t;

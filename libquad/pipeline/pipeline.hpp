@@ -12,6 +12,7 @@
 #include "field/cross_field.hpp"
 #include "field/size_field.hpp"
 #include "io/model_io.hpp"
+#include "optimize/regularize.hpp"
 #include "optimize/smooth.hpp"
 #include "points/points.hpp"
 #include "quad/quad_pair.hpp"
@@ -61,6 +62,7 @@ struct PipelineOptions {
   RemeshOptions remesh;
   PairOptions pair;
   SmoothOptions smooth;
+  RegularizeOptions regularize;  // after the smoothing; sweeps = 0: off
 };
 
 // Wall-clock seconds per stage, in pipeline order.
@@ -76,6 +78,7 @@ struct Stats {
   PointReport points;
   RemeshReport remesh;
   PairReport pair;
+  RegularizeReport regularize;
   // Output.
   int output_vertices = 0, quads = 0, non_quads = 0, steiner_points = 0;
   QualityReport quality;
