@@ -96,15 +96,6 @@ void apply(const Motion& m, lq::Model& model, std::mt19937& rng) {
   }
 }
 
-double diagonal_of(const lq::TriMesh& mesh) {
-  Vec3 lo(HUGE_VAL, HUGE_VAL, HUGE_VAL), hi(-HUGE_VAL, -HUGE_VAL, -HUGE_VAL);
-  for (auto v : mesh.vertices()) {
-    lo.minimize(mesh.point(v));
-    hi.maximize(mesh.point(v));
-  }
-  return (hi - lo).norm();
-}
-
 std::vector<std::string> split(const std::string& list) {
   std::vector<std::string> out;
   std::istringstream in(list);
@@ -199,7 +190,7 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
       read_error = e.what();
     }
-    const double diagonal = read_error.empty() ? diagonal_of(original.mesh) : 0;
+    const double diagonal = read_error.empty() ? lq::bbox_diagonal(original.mesh) : 0;
     for (const std::string& variant : variants) {
       std::mt19937 rng(seed);
       lq::Model model = original;

@@ -23,8 +23,7 @@ int main(int argc, char** argv) {
     const lq::cli::OptimizeOptions options = lq::cli::optimize_options(cmd);
     lq::smooth_quads(quads, reference, options.smooth);
     lq::compact(quads);
-    lq::regularize_quads(quads, reference, options.regularize);
-    lq::compact(quads);
+    lq::regularize_quads(quads, reference, options.regularize);  // compacts what it changed
     lq::cli::write_output(cmd, quads);
     return 0;
   });

@@ -24,13 +24,6 @@ using field_geometry::is_feature;
 using field_geometry::unit_or;
 
 
-double bbox_diagonal(const TriMesh& mesh) {
-  Vec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
-  for (auto v : mesh.vertices())
-    if (!v.deleted()) lo.minimize(mesh.point(v)), hi.maximize(mesh.point(v));
-  return lo[0] <= hi[0] ? (hi - lo).norm() : 0.0;
-}
-
 double uniform_size(const Model& model, const SizeOptions& options, const Geometry& g) {
   if (options.size > 0) return options.size;
   if (options.quads > 0) {

@@ -66,12 +66,7 @@ class Regularizer {
     mark_creases();
     mark_interior();
     orient_surfaces();
-    Vec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
-    for (auto v : t0.mesh.vertices()) {
-      lo.minimize(t0.mesh.point(v));
-      hi.maximize(t0.mesh.point(v));
-    }
-    offset_allowance_ = options.offset_rel * (hi - lo).norm();
+    offset_allowance_ = options.offset_rel * bbox_diagonal(t0.mesh);
     floor_ = options.sj_floor;
     if (options.keep_min) {
       double global = std::numeric_limits<double>::max();

@@ -59,12 +59,7 @@ class Smoother {
  public:
   Smoother(QuadModel& quads, const Model& t0, const SmoothOptions& options, SmoothReport& report)
       : quads_(quads), mesh_(quads.mesh), projector_(t0), options_(options), report_(report) {
-    Vec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
-    for (auto v : t0.mesh.vertices()) {
-      lo.minimize(t0.mesh.point(v));
-      hi.maximize(t0.mesh.point(v));
-    }
-    if (t0.mesh.n_vertices() > 0) offset_allowance_ = options.fix_offset_rel * (hi - lo).norm();
+    offset_allowance_ = options.fix_offset_rel * bbox_diagonal(t0.mesh);
     for (auto f : mesh_.faces())
       if (mesh_.valence(f) != 4)
         throw InputError("smooth: face " + std::to_string(f.idx()) + " has " +

@@ -16,15 +16,6 @@
 namespace lq {
 namespace {
 
-double bbox_diagonal(const TriMesh& mesh) {
-  Vec3 lo(HUGE_VAL, HUGE_VAL, HUGE_VAL), hi(-HUGE_VAL, -HUGE_VAL, -HUGE_VAL);
-  for (auto v : mesh.vertices()) {
-    lo.minimize(mesh.point(v));
-    hi.maximize(mesh.point(v));
-  }
-  return (hi - lo).norm();
-}
-
 // Twice the area over the sum of squared edge lengths: 0 for a flat triangle.
 double triangle_quality(const Vec3& a, const Vec3& b, const Vec3& c) {
   const double edges = (b - a).sqrnorm() + (c - b).sqrnorm() + (a - c).sqrnorm();
@@ -194,8 +185,7 @@ QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats
   stats.time.push_back({"optimize", watch.lap()});
 
   starts("regularize", frontal ? 0.75 : 0.65);
-  stats.regularize = regularize_quads(quads, t0, options.regularize);
-  compact(quads);
+  stats.regularize = regularize_quads(quads, t0, options.regularize);  // compacts what it changed
   stats.time.push_back({"regularize", watch.lap()});
 
   stats.output_vertices = quads.num_model_vertices;

@@ -59,15 +59,12 @@ class Remesher {
     mesh_.add_property(original_);
     mesh_.add_property(vertex_t0_);
     mesh_.add_property(face_t0_);
-    Vec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
     for (auto v : mesh_.vertices()) {
-      lo.minimize(mesh_.point(v));
-      hi.maximize(mesh_.point(v));
       mesh_.property(original_, v) = 1;
       const auto f = *mesh_.vf_range(v).begin();
       mesh_.property(vertex_t0_, v) = f.is_valid() ? f.idx() : -1;
     }
-    diagonal_ = mesh_.n_vertices() ? (hi - lo).norm() : 0;
+    diagonal_ = bbox_diagonal(mesh_);
     t0_corners_.resize(mesh_.n_faces());
     t0_normals_.resize(mesh_.n_faces());
     t0_centre_.resize(mesh_.n_faces());

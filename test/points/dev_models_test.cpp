@@ -41,7 +41,7 @@ TEST_CASE("points on the dev models", "[points][dev]") {
 
     CHECK(report.surface_points > 0);
     CHECK(report.rejected_walk <= report.candidates / 1000);  // degenerate triangles only
-    test::check_on_t0(model, set, 1e-9 * test::diagonal(model));
+    test::check_on_t0(model, set, 1e-9 * bbox_diagonal(model.mesh));
     test::check_curves_and_corners(model, set);
     test::check_exclusion(model, cross, size, set, PointOptions().alpha);
     const PointSet back = points_from_records(point_records(set, model), model, path);
@@ -54,7 +54,7 @@ TEST_CASE("points on the dev models", "[points][dev]") {
     relaxed.relax_iterations = 4;
     const PointSet relaxed_set = generate_points(model, cross, size, relaxed);
     CHECK(relaxed_set.points.size() == set.points.size());
-    test::check_on_t0(model, relaxed_set, 1e-9 * test::diagonal(model));
+    test::check_on_t0(model, relaxed_set, 1e-9 * bbox_diagonal(model.mesh));
     test::check_exclusion(model, cross, size, relaxed_set, PointOptions().alpha);
   }
   WARN(models.size() << " dev models: " << points << " points in " << seconds << " s (" << points / seconds

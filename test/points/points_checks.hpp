@@ -22,12 +22,6 @@ inline Model classified(const MeshSoup& soup) {
   return model;
 }
 
-inline double diagonal(const Model& model) {
-  Vec3 lo = model.mesh.point(*model.mesh.vertices_begin()), hi = lo;
-  for (auto v : model.mesh.vertices()) lo.minimize(model.mesh.point(v)), hi.maximize(model.mesh.point(v));
-  return (hi - lo).norm();
-}
-
 // The surfaces a point belongs to: its own, or those around its curve edge
 // (every sheet) or corner.
 inline std::vector<int> surfaces_of(const Model& model, const GeneratedPoint& p) {

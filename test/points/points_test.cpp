@@ -109,7 +109,7 @@ TEST_CASE("curved and non-manifold shapes: on T0, even curves, corners, exclusio
                                    report.rejected_walk);
     CHECK(report.rejected_walk == 0);
     CHECK(report.mean_walk_triangles() >= 1);
-    test::check_on_t0(model, set, 1e-12 * test::diagonal(model));
+    test::check_on_t0(model, set, 1e-12 * bbox_diagonal(model.mesh));
     test::check_curves_and_corners(model, set);
     CHECK(test::check_exclusion(model, cross, size, set, PointOptions().alpha) > 0);
     // Every surface gets points.
@@ -198,7 +198,7 @@ TEST_CASE("relaxation: more points at lattice offsets where fronts meet, exclusi
     }
     CHECK(changed > 0);
     CHECK(lattice_points(model, cross, size, after) > lattice_points(model, cross, size, before));
-    test::check_on_t0(model, after, 1e-12 * test::diagonal(model));
+    test::check_on_t0(model, after, 1e-12 * bbox_diagonal(model.mesh));
     test::check_curves_and_corners(model, after);
     CHECK(test::check_exclusion(model, cross, size, after, PointOptions().alpha) > 0);
   }

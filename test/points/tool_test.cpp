@@ -57,7 +57,7 @@ TEST_CASE("quad-points: records, pipe, cloud, stats, exit codes", "[points][tool
   const PointSet set = points_from_records(model.stage_records, model, out);
   REQUIRE(set.points.size() == records.size());
   CHECK(set.num_curve_points > 0);
-  test::check_on_t0(model, set, 1e-12 * test::diagonal(model));
+  test::check_on_t0(model, set, 1e-12 * bbox_diagonal(model.mesh));
   test::check_curves_and_corners(model, set);
 
   // The fields travel with the points: the library makes the same points from them.

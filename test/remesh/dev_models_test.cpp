@@ -63,13 +63,13 @@ std::vector<DevRecord> remesh_dev_models(const std::vector<std::string>& models,
     const RemeshReport& r = result.report;
     // Both sides of the Hausdorff distance, in % of the diagonal (the bar is 0.2).
     const HausdorffDistance h = hausdorff_distance(t1.mesh, t0.mesh);
-    const double to_percent = 100 / diagonal(t0.mesh);
+    const double to_percent = 100 / bbox_diagonal(t0.mesh);
     std::printf("%-32s %8d %8d %8d %8.2f%% %7d %6.2f %10.1f %9.3f %9.3f %6d %7.1f%%\n", name.c_str(),
                 t0.num_model_vertices, r.points, t1.num_model_vertices, 100 * r.removed_fraction(), r.passes,
                 seconds, 1e6 * seconds / std::max(1, t1.num_model_vertices), h.a_to_b * to_percent,
                 h.b_to_a * to_percent, folded_triangles(t0.mesh, t1.mesh), 100 * right_angled_fraction(t1.mesh));
     std::fflush(stdout);
-    records.push_back({name, h.value() / diagonal(t0.mesh)});
+    records.push_back({name, h.value() / bbox_diagonal(t0.mesh)});
     if (check_all) {
       INFO(name);
       check_t1(t0, t1, points, result, {false, 0.99, 0.8});

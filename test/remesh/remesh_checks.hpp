@@ -28,17 +28,11 @@ inline Model classified(const MeshSoup& soup) {
   return model;
 }
 
-inline double diagonal(const TriMesh& mesh) {
-  Vec3 lo(1e300), hi(-1e300);
-  for (auto v : mesh.vertices()) lo.minimize(mesh.point(v)), hi.maximize(mesh.point(v));
-  return (hi - lo).norm();
-}
-
 // The point of T0 at `position` (projected onto T0 first): a corner point on
 // a corner, a curve point on a curve edge, a surface point elsewhere.
 inline GeneratedPoint point_on(const Model& t0, const Vec3& position, int label) {
   const TriMesh& mesh = t0.mesh;
-  const double tol = 1e-9 * diagonal(mesh);
+  const double tol = 1e-9 * bbox_diagonal(mesh);
   GeneratedPoint p;
   p.label = label;
   FaceHandle best;
@@ -124,7 +118,7 @@ inline double right_angled_fraction(const TriMesh& mesh, double tolerance = 15) 
 inline int folded_triangles(const TriMesh& t0, const TriMesh& t1) {
   const TriangleTree tree(t0);
   const double cos_bound = std::cos(60 * M_PI / 180);
-  const double on_t0 = 1e-9 * diagonal(t0);
+  const double on_t0 = 1e-9 * bbox_diagonal(t0);
   int folded = 0;
   for (auto f : t1.faces()) {
     const Vec3 centroid = t1.calc_face_centroid(f);
@@ -160,7 +154,7 @@ struct Expectations {
 inline void check_t1(const Model& t0, const Model& t1, const PointSet& points, const RemeshResult& result,
                      const Expectations& expect = {}) {
   const TriMesh& mesh = t1.mesh;
-  const double diag = diagonal(t0.mesh);
+  const double diag = bbox_diagonal(t0.mesh);
   const RemeshReport& r = result.report;
   CHECK(r.points == int(points.points.size()));
   CHECK(r.points_inserted + r.points_snapped + r.points_merged == r.points);
