@@ -32,6 +32,11 @@ std::uint64_t edge_key(int a, int b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
 }
 
+// The two points of an edge key, smaller first.
+std::pair<int, int> edge_ends(std::uint64_t key) {
+  return {static_cast<int>(key >> 32), static_cast<int>(key & 0xffffffffu)};
+}
+
 // One entry per face side: its undirected key, the face and the side's index in it.
 struct Side {
   std::uint64_t key;
@@ -197,6 +202,59 @@ bool runs_forward(const Face& f, int index, bool flipped, int a) {
   return flipped ? from != a : from == a;
 }
 
+// Whether face f runs from a to b (its oriented vertex order, after the flips).
+bool runs_from(const Face& f, int a, int b) {
+  const auto it = std::find(f.v.begin(), f.v.end(), a);
+  return it != f.v.end() && f.v[(it - f.v.begin() + 1) % f.v.size()] == b;
+}
+
+// A sheet through a non-manifold edge: two of the edge's sides whose faces one
+// fan already joins at an end (the only two sides of the edge in that corner
+// class), running opposite ways, are one sheet, so their corners at the other
+// end are one vertex too. That vertex may in turn continue the sheet across
+// the next edge of the curve: a worklist follows it, so that a sheet a curve
+// split has cut into many edges reads back as the one sheet it was.
+template <class CornerOf>
+void continue_sheets(const std::vector<std::pair<int, int>>& nonmanifold, const std::vector<Side>& sides,
+                     const std::vector<Face>& faces, DisjointSets& corners,
+                     const CornerOf& corner_of) {
+  std::unordered_multimap<int, int> edges_at;  // point -> its non-manifold edges
+  for (int e = 0; e < static_cast<int>(nonmanifold.size()); ++e) {
+    const auto [a, b] = edge_ends(sides[nonmanifold[e].first].key);
+    edges_at.emplace(a, e);
+    edges_at.emplace(b, e);
+  }
+  std::vector<int> work(nonmanifold.size());
+  std::iota(work.begin(), work.end(), 0);
+  while (!work.empty()) {
+    const int e = work.back();
+    work.pop_back();
+    const auto [begin, end] = nonmanifold[e];
+    const auto [a, b] = edge_ends(sides[begin].key);
+    const int ends[2] = {a, b};
+    for (int k = 0; k < 2; ++k) {
+      const int here = ends[k], there = ends[1 - k];
+      for (int i = begin; i < end; ++i)
+        for (int j = i + 1; j < end; ++j) {
+          const Side &s = sides[i], &t = sides[j];
+          if (s.face == t.face) continue;
+          const int cls = corners.find(corner_of(s.face, here));
+          if (corners.find(corner_of(t.face, here)) != cls) continue;
+          bool alone = true;  // no third side of the edge in this class
+          for (int m = begin; m < end; ++m)
+            if (m != i && m != j && corners.find(corner_of(sides[m].face, here)) == cls) alone = false;
+          if (!alone || runs_from(faces[s.face], a, b) == runs_from(faces[t.face], a, b)) continue;
+          const int s_there = corner_of(s.face, there), t_there = corner_of(t.face, there);
+          if (corners.find(s_there) == corners.find(t_there)) continue;
+          corners.unite(s_there, t_there);
+          auto range = edges_at.equal_range(there);
+          for (auto it = range.first; it != range.second; ++it)
+            if (it->second != e) work.push_back(it->second);
+        }
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> BuildReport::warnings() const {
@@ -261,11 +319,15 @@ ModelT<Mesh> build_model(const MeshSoup& soup, const BuildOptions& options, Buil
   // Sides shared by exactly two faces glue those faces; all other sides are cuts.
   const std::vector<Side> sides = sorted_sides(faces);
   std::vector<std::pair<int, int>> glued;  // indices into `sides` of the two uses
+  std::vector<std::pair<int, int>> nonmanifold;  // [begin, end) in `sides` of an edge with 3+ uses
   for (std::size_t i = 0; i < sides.size();) {
     std::size_t j = i;
     while (j < sides.size() && sides[j].key == sides[i].key) ++j;
     if (j - i == 2 && sides[i].face != sides[i + 1].face) glued.push_back({int(i), int(i + 1)});
-    if (j - i > 2) ++report.nonmanifold_edges;
+    if (j - i > 2) {
+      ++report.nonmanifold_edges;
+      nonmanifold.push_back({int(i), int(j)});
+    }
     i = j;
   }
 
@@ -340,10 +402,11 @@ ModelT<Mesh> build_model(const MeshSoup& soup, const BuildOptions& options, Buil
   for (int g = 0; g < static_cast<int>(glued.size()); ++g) {
     if (cut[g]) continue;
     const Side &s = sides[glued[g].first], &t = sides[glued[g].second];
-    const int a = static_cast<int>(s.key >> 32), b = static_cast<int>(s.key & 0xffffffffu);
+    const auto [a, b] = edge_ends(s.key);
     corners.unite(corner_of(s.face, a), corner_of(t.face, a));
     corners.unite(corner_of(s.face, b), corner_of(t.face, b));
   }
+  continue_sheets(nonmanifold, sides, faces, corners, corner_of);
 
   // Model vertex ids follow the points' order, so that a compact model written
   // and read back keeps its ids (sidecar records refer to them).

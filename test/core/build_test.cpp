@@ -99,6 +99,37 @@ TEST_CASE("bow-tie vertex is split into two copies", "[build]") {
   CHECK(model.mesh.n_vertices() == 6);
 }
 
+TEST_CASE("a sheet through a non-manifold chain reads back as one sheet", "[build]") {
+  // A flat strip z = 0 and a fin standing on its middle line along the chain
+  // x = 1, 1.5, 2 (two edges of three faces each). The strip's fan around
+  // x = 1 joins its two sides of the first edge, so the strip continues across
+  // the chain: x = 1.5 is one vertex of the strip, not one per half-fan, as a
+  // split of the chain's edge leaves it in the model.
+  const double xs[] = {0, 1, 1.5, 2, 3};
+  MeshSoup soup;
+  for (double y : {-1.0, 0.0, 1.0})
+    for (double x : xs) soup.points.push_back(Vec3(x, y, 0));
+  auto at = [](int column, int row) { return row * 5 + column; };
+  for (int row = 0; row < 2; ++row)
+    for (int c = 0; c < 4; ++c) {
+      soup.add_face({at(c, row), at(c + 1, row), at(c + 1, row + 1)});
+      soup.add_face({at(c, row), at(c + 1, row + 1), at(c, row + 1)});
+    }
+  soup.points.push_back(Vec3(1, 0, 1));  // 15
+  soup.points.push_back(Vec3(2, 0, 1));  // 16
+  soup.add_face({at(1, 1), at(2, 1), 15});
+  soup.add_face({at(2, 1), 16, 15});
+  soup.add_face({at(2, 1), at(3, 1), 16});
+  BuildReport report;
+  const Model model = build_model<TriMesh>(soup, {}, &report);
+  CHECK(report.nonmanifold_edges == 2);
+  CHECK(model.num_model_vertices == 17);
+  CHECK(report.vertex_copies == 3);  // one fin copy of each chain vertex
+  CHECK(model.mesh.n_vertices() == 20);
+  CHECK(boundary_edges(model.mesh) == 12 + 3 + 2);  // the strip's rim, the fin's free sides, its chain sides
+  CHECK(euler(model.mesh) == 2);                    // two disks
+}
+
 TEST_CASE("split_edge on a non-manifold edge splits every sheet", "[model]") {
   Model model = build_model<TriMesh>(shapes::two_boxes(1));
   // Tag the non-manifold edges as curve 0 so that split keeps the curve.

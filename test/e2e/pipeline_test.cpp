@@ -169,13 +169,10 @@ TEST_CASE("dev models mesh to valid all-quad meshes: frontal method", "[e2e][dev
   // Open work of the bipartite and quality issues: on thingi 138207 one quad
   // among needles in a flat strip along curves stays inverted (smoothing may
   // only collapse free surface corners), and beetle, a defective model,
-  // deviates from T0 beyond the bar and does not reproduce the sheets along two
-  // non-manifold curves (its T1 does: pairing or smoothing loses them, as
-  // under the direct method).
+  // deviates from T0 beyond the bar.
   OpenWork open;
   open.validity = {"bad_thingi10k_138207.stl"};
   open.distance = {"bad_c3d_beetle.obj"};
-  open.topology = {"bad_c3d_beetle.obj"};
   check_dev_models(Method::frontal, open);
 }
 
@@ -185,10 +182,8 @@ TEST_CASE("dev models mesh to valid all-quad meshes: direct method", "[e2e][dev]
   // does not undo).
   OpenWork open;
   open.validity = {"bad_thingi10k_73342.stl"};
-  // beetle's refined T0 does not reproduce the sheets along two of its
-  // non-manifold curves, and is 0.6% of the diagonal away from T0.
+  // beetle is 0.6% of the diagonal away from T0.
   open.distance = {"bad_c3d_beetle.obj"};
-  open.topology = {"bad_c3d_beetle.obj"};
   check_dev_models(Method::direct, open);
 }
 
