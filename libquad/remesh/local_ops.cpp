@@ -39,13 +39,12 @@ struct ChangedFace {
   std::array<VertexHandle, 3> vertex;  // vertices after
 };
 
-// Whether collapsing h (from v0 onto v1, one sheet) keeps the sheet valid and
-// sound by `options` and beats `must_beat` (the best other candidate's worst
-// shape); `quality` gets the worst shape among the changed triangles. The
-// costly fit to the reference comes last, for a winner only.
-bool collapse_passes(const Model& model, HalfedgeHandle h, const CollapseOptions& options,
-                     const ReferenceNormal& reference, const ChangeFit& fit, double must_beat,
-                     double& quality) {
+// The cheap half of the test of collapsing h (from v0 onto v1, one sheet):
+// no curve pieces merge, no edge joins what another sheet joins, and every
+// changed triangle (in `changed`, as it would be) keeps its shape, normal and
+// reference by `options`; `quality` gets the worst shape among them.
+bool collapse_shape_ok(const Model& model, HalfedgeHandle h, const CollapseOptions& options,
+                       const ReferenceNormal& reference, std::vector<ChangedFace>& changed, double& quality) {
   const TriMesh& mesh = model.mesh;
   const VertexHandle v0 = mesh.from_vertex_handle(h), v1 = mesh.to_vertex_handle(h);
   const HalfedgeHandle o = mesh.opposite_halfedge_handle(h);
@@ -60,15 +59,14 @@ bool collapse_passes(const Model& model, HalfedgeHandle h, const CollapseOptions
 
   // The edges v0-x become v1-x: none may join what another sheet already joins.
   for (auto x : mesh.vv_range(v0))
-    if (x != v1 && !mesh.find_halfedge(v1, x).is_valid() && joined_elsewhere(model, v1, x)) return false;
+    if (x != v1 && joined_elsewhere(model, v1, x) && !mesh.find_halfedge(v1, x).is_valid()) return false;
 
   const FaceHandle removed[2] = {mesh.face_handle(h), mesh.face_handle(o)};
   const Vec3 p0 = mesh.point(v0), p1 = mesh.point(v1);
   const double cos_change = std::cos(options.max_normal_change * kDegree);
   const double cos_reference = std::cos(options.max_reference_angle * kDegree);
-  const double cos_fold = std::cos(options.max_fold_angle * kDegree);
 
-  std::vector<ChangedFace> changed;
+  changed.clear();
   quality = 1;
   double distance2 = std::numeric_limits<double>::infinity();
   for (auto f : mesh.vf_range(v0)) {
@@ -97,11 +95,20 @@ bool collapse_passes(const Model& model, HalfedgeHandle h, const CollapseOptions
       distance2 = std::min(distance2, (closest_point_on_triangle(p0, after[0], after[1], after[2]) - p0).sqrnorm());
     changed.push_back({f, n0, n1, after, corner});
   }
-  if (quality <= must_beat) return false;
-  if (options.max_distance > 0 && distance2 > options.max_distance * options.max_distance) return false;
-  // OpenMesh's link test after the geometric ones: it costs more than they do
-  // (and most candidates fail them or lose to a better one). It is not const
-  // in OpenMesh, but only reads.
+  return options.max_distance <= 0 || distance2 <= options.max_distance * options.max_distance;
+}
+
+// The rest of the test, for a candidate whose shape test gave `changed`:
+// OpenMesh's link test (it costs more than the shape test, and most candidates
+// fail that or lose to a better one), no fold, and the fit. `change` is
+// scratch space for the fit.
+bool collapse_rest_ok(const Model& model, HalfedgeHandle h, const CollapseOptions& options, const ChangeFit& fit,
+                      const std::vector<ChangedFace>& changed, LocalChange& change) {
+  const TriMesh& mesh = model.mesh;
+  const VertexHandle v0 = mesh.from_vertex_handle(h);
+  const FaceHandle removed[2] = {mesh.face_handle(h), mesh.face_handle(mesh.opposite_halfedge_handle(h))};
+  const double cos_fold = std::cos(options.max_fold_angle * kDegree);
+  // is_collapse_ok is not const in OpenMesh, but only reads.
   if (!const_cast<TriMesh&>(mesh).is_collapse_ok(h)) return false;
 
   auto normals_of = [&](FaceHandle f, Vec3& before, Vec3& after) {
@@ -136,7 +143,8 @@ bool collapse_passes(const Model& model, HalfedgeHandle h, const CollapseOptions
     }
   }
   if (!fit) return true;
-  LocalChange change;
+  change.before.clear();
+  change.after.clear();
   for (auto f : mesh.vf_range(v0)) change.before.push_back(f);
   for (const ChangedFace& c : changed) change.after.push_back({c.corner, c.vertex});
   change.removed = v0;
@@ -288,22 +296,36 @@ bool collapse_vertex(Model& model, VertexHandle v, const CollapseOptions& option
     }
   }
 
-  double best_quality = -1;
-  std::size_t best = candidates.size();
+  // The cheap test first for every candidate, then the rest, best shape first:
+  // the first that passes is the one with the best worst triangle (the first
+  // of equals), and the costly tests run for no candidate that would lose.
+  std::vector<ChangedFace> changed;
+  std::vector<std::pair<double, std::size_t>> order;  // (worst shape over the sheets, candidate)
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     double worst = 1;
     bool ok = true;
     for (HalfedgeHandle h : candidates[i]) {
       double q = 0;
-      if (!collapse_passes(model, h, options, reference, fit, best_quality, q)) {
-        ok = false;
-        break;
-      }
+      ok = collapse_shape_ok(model, h, options, reference, changed, q);
+      if (!ok) break;
       worst = std::min(worst, q);
     }
-    if (ok && worst > best_quality) {
-      best_quality = worst;
+    if (ok) order.push_back({worst, i});
+  }
+  std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::size_t best = candidates.size();
+  LocalChange change;
+  for (const auto& [worst, i] : order) {
+    bool ok = true;
+    for (HalfedgeHandle h : candidates[i]) {
+      double q = 0;
+      ok = collapse_shape_ok(model, h, options, reference, changed, q) &&
+           collapse_rest_ok(model, h, options, fit, changed, change);
+      if (!ok) break;
+    }
+    if (ok) {
       best = i;
+      break;
     }
   }
   if (best == candidates.size()) return false;

@@ -52,6 +52,43 @@ double delaunay_excess(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
 // swaps back and forth over rounding.
 constexpr double kMinSwapGain = 1e-6;
 
+// Whether a triangle fits T0, by a key of its vertices: open addressing with
+// linear probing in one array (std::unordered_map's node per entry made its
+// lookups cache misses: a quarter of the Delaunay swaps' time on the beetle).
+class FitCache {
+ public:
+  // Keys are nonzero (three distinct vertex indices) and below 2^63.
+  std::optional<bool> find(std::uint64_t key) const {
+    if (slots_.empty()) return std::nullopt;
+    for (std::size_t i = slot_of(key);; i = (i + 1) & mask()) {
+      if (slots_[i] == 0) return std::nullopt;
+      if (slots_[i] >> 1 == key) return (slots_[i] & 1) != 0;
+    }
+  }
+  void insert(std::uint64_t key, bool value) {
+    if (2 * (used_ + 1) > slots_.size()) grow();
+    std::size_t i = slot_of(key);
+    while (slots_[i] != 0) i = (i + 1) & mask();
+    slots_[i] = key << 1 | (value ? 1 : 0);
+    ++used_;
+  }
+
+ private:
+  std::size_t mask() const { return slots_.size() - 1; }
+  std::size_t slot_of(std::uint64_t key) const { return (key * 0x9E3779B97F4A7C15ull) >> (64 - bits_); }
+  void grow() {
+    std::vector<std::uint64_t> old = std::move(slots_);
+    bits_ = old.empty() ? 12 : bits_ + 1;
+    slots_.assign(std::size_t(1) << bits_, 0);
+    used_ = 0;
+    for (std::uint64_t entry : old)
+      if (entry != 0) insert(entry >> 1, (entry & 1) != 0);
+  }
+  std::vector<std::uint64_t> slots_;  // key << 1 | fits; 0: empty
+  std::size_t used_ = 0;
+  int bits_ = 0;  // slots_.size() == 2^bits_
+};
+
 class Remesher {
  public:
   Remesher(Model& model, const PointSet& points, const RemeshOptions& options)
@@ -211,11 +248,11 @@ class Remesher {
     for (int i = 0; i < 3; ++i) key = key * kKeyBase + static_cast<std::uint64_t>(t.vertex[(first + i) % 3].idx());
     const bool keyed = mesh_.n_vertices() < kKeyBase;
     if (keyed) {
-      const auto known = fit_known_.find(key);
-      if (known != fit_known_.end()) return known->second;
+      const std::optional<bool> known = fit_known_.find(key);
+      if (known) return *known;
     }
     const bool fits = triangle_fits_t0(t);
-    if (keyed) fit_known_.emplace(key, fits);
+    if (keyed) fit_known_.insert(key, fits);
     return fits;
   }
 
@@ -756,7 +793,7 @@ class Remesher {
   std::vector<std::array<int, 3>> t0_adjacent_;  // per T0 face: its neighbours across its edges (-1: none)
   std::optional<TriangleTree> t0_tree_;
   static constexpr std::uint64_t kKeyBase = std::uint64_t(1) << 21;  // a triangle's key: 3 vertex indices below it
-  mutable std::unordered_map<std::uint64_t, bool> fit_known_;  // triangle key (in circulator order) -> fits
+  mutable FitCache fit_known_;  // triangle key (in circulator order) -> fits
   struct T0Edge {
     Vec3 a, b;
     FaceHandle face;  // a face of T0 on it
