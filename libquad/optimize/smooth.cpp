@@ -60,6 +60,7 @@ class Smoother {
   Smoother(QuadModel& quads, const Model& t0, const SmoothOptions& options, SmoothReport& report)
       : quads_(quads), mesh_(quads.mesh), projector_(t0), options_(options), report_(report) {
     offset_allowance_ = options.fix_offset_rel * bbox_diagonal(t0.mesh);
+    closeness_ = options.max_offset_rel * bbox_diagonal(t0.mesh);
     for (auto f : mesh_.faces())
       if (mesh_.valence(f) != 4)
         throw InputError("smooth: face " + std::to_string(f.idx()) + " has " +
@@ -284,6 +285,20 @@ class Smoother {
     }
     return t;
   }
+  // The largest distance of the faces' centroids to T0. A move may not raise
+  // it above both closeness_ and what it was: moves that raise the quality
+  // by lifting quads off the surface are not taken.
+  double max_offset(const std::vector<FaceHandle>& faces) {
+    double offset = 0;
+    for (FaceHandle f : faces) {
+      const int surface = quads_.surface(f);
+      if (!projector_.has_surface(surface)) continue;
+      int h = face_hints_[f.idx()];
+      const Vec3 c = centroid(f);
+      offset = std::max(offset, (projector_.onto_surface(c, surface, h) - c).norm());
+    }
+    return offset;
+  }
   double local_min_sj(const std::vector<FaceHandle>& faces) {
     double sj = std::numeric_limits<double>::max();
     for (FaceHandle f : faces) sj = std::min(sj, face_sj(f));
@@ -350,6 +365,7 @@ class Smoother {
   std::vector<long> reference_tick_;   // per face: tick_ when its reference normal was computed
   std::vector<long> changed_, stuck_;  // see changed()
   double offset_allowance_ = 0;        // options_.fix_offset_rel times T0's bounding-box diagonal
+  double closeness_ = 0;               // options_.max_offset_rel times T0's bounding-box diagonal
   long tick_ = 0;
   bool topology_changed_ = false;
 };
@@ -418,10 +434,13 @@ bool Smoother::try_move(VertexHandle v, const Mobility& m, const Vec3& p, const 
                         const Tangle& before) {
   const Vec3 old_point = mesh_.point(v);
   const int old_hint = hint(v);
+  // Half an allowance more: the first pass pulls vertices that are off T0 onto it.
+  const double allowed = std::max(closeness_, max_offset(faces) + 0.5 * closeness_);
   quads_.set_point(v, project(v, m, p));
   const Tangle after = tangle(faces);
-  const bool accept = before.min_sj <= kFlatSj ? after.better_than(before)
-                                               : after.min_sj > kFlatSj && (after.min_sj >= before.min_sj || after.min_sj >= options_.sj_floor);
+  const bool accept = (before.min_sj <= kFlatSj ? after.better_than(before)
+                                                : after.min_sj > kFlatSj && (after.min_sj >= before.min_sj || after.min_sj >= options_.sj_floor)) &&
+                      max_offset(faces) <= allowed;
   if (!accept) {
     quads_.set_point(v, old_point);
     hint(v) = old_hint;
@@ -480,6 +499,7 @@ bool Smoother::optimize_vertex(VertexHandle v) {
   }
   Neighbourhood around = neighbourhood(v, faces);
   Tangle best = tangle_at(around, mesh_.point(v));
+  double allowed = std::max(closeness_, max_offset(faces));
   bool moved = false;
   constexpr int kMaxSteps = 40;
   const double min_step = step * 1e-3;
@@ -492,6 +512,13 @@ bool Smoother::optimize_vertex(VertexHandle v) {
       const Tangle t = tangle_at(around, trial);
       if (t.better_than(best) && (trial - start).norm() <= radius) {
         quads_.set_point(v, trial);
+        const double offset = max_offset(faces);
+        if (offset > allowed) {
+          quads_.set_point(v, old_point);
+          hint(v) = old_hint;
+          continue;
+        }
+        allowed = std::max(closeness_, offset);
         best = t;
         improved = moved = true;
         break;

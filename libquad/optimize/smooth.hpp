@@ -16,6 +16,9 @@ struct SmoothOptions {
                                  // quads' centroids this far from T0 (times T0's bounding-box
                                  // diagonal) even when the old ones were closer: a quarter
                                  // of the 0.2% distance bar
+  double max_offset_rel = 1e-3;  // a move may leave a quad's centroid this far from T0 (times
+                                 // T0's bounding-box diagonal), or as far as it was: half of
+                                 // the 0.2% distance bar
   int untangle_rounds = 10;   // optimisation rounds over the vertices of quads below sj_floor
   double collapse_below = 0.05;  // a quad tangled or below this sj may go by a diagonal
                                  // collapse, kept when it raises the local minimum

@@ -168,11 +168,9 @@ void check_dev_models(Method method, const OpenWork& open) {
 TEST_CASE("dev models mesh to valid all-quad meshes: frontal method", "[e2e][dev]") {
   // Open work of the bipartite and quality issues: on thingi 138207 one quad
   // among needles in a flat strip along curves stays inverted (smoothing may
-  // only collapse free surface corners), and beetle, a defective model,
-  // deviates from T0 beyond the bar.
+  // only collapse free surface corners).
   OpenWork open;
   open.validity = {"bad_thingi10k_138207.stl"};
-  open.distance = {"bad_c3d_beetle.obj"};
   check_dev_models(Method::frontal, open);
 }
 
@@ -182,8 +180,6 @@ TEST_CASE("dev models mesh to valid all-quad meshes: direct method", "[e2e][dev]
   // does not undo).
   OpenWork open;
   open.validity = {"bad_thingi10k_73342.stl"};
-  // beetle is 0.6% of the diagonal away from T0.
-  open.distance = {"bad_c3d_beetle.obj"};
   check_dev_models(Method::direct, open);
 }
 
