@@ -6,7 +6,6 @@
 #include <cstdlib>
 #include <limits>
 #include <map>
-#include <set>
 #include <utility>
 #include <vector>
 
@@ -123,19 +122,30 @@ class Regularizer {
   // No operation adds or removes a cut at a vertex (their edges join vertices
   // without cuts), so whether a vertex is interior is decided once; a split's
   // new vertex is interior like the vertex it comes from.
+  // Likewise whether it is free: interior, no corner and on a surface T0 has
+  // (the vertices that relax and may go).
   bool interior(VertexHandle v) const { return interior_[v.idx()]; }
+  bool free(VertexHandle v) const { return free_[v.idx()] && !mesh_.is_isolated(v); }
   void mark_interior() {
     interior_.assign(mesh_.n_vertices(), 0);
+    free_.assign(mesh_.n_vertices(), 0);
+    face_count_.assign(mesh_.n_vertices(), 0);
     for (auto v : mesh_.vertices()) {
       bool inside = !quads_.has_copies(v) && !mesh_.is_boundary(v);
       for (auto h : mesh_.voh_range(v)) inside = inside && !cuts(h);
       interior_[v.idx()] = inside;
+      free_[v.idx()] = inside && !quads_.is_corner(v) && !mesh_.is_isolated(v) &&
+                       projector_.has_surface(quads_.surface(*mesh_.vf_range(v).begin()));
     }
+    for (auto f : mesh_.faces())
+      for (auto v : mesh_.fv_range(f)) ++face_count_[v.idx()];
   }
-  // Interior and on a surface T0 has: the vertices that relax and may go.
-  bool free(VertexHandle v) const {
-    return !quads_.is_corner(v) && !mesh_.is_isolated(v) && interior(v) &&
-           projector_.has_surface(quads_.surface(*mesh_.vf_range(v).begin()));
+  // The valence of an interior vertex (its faces make one closed fan), kept
+  // up to date by the edits: OpenMesh's walks the edges at every call.
+  int valence(VertexHandle v) const { return face_count_[v.idx()]; }
+  void remove_face(FaceHandle f) {
+    for (auto v : mesh_.fv_range(f)) --face_count_[v.idx()];
+    mesh_.delete_face(f, false);
   }
   HalfedgeHandle outgoing(VertexHandle v, FaceHandle f) const {
     for (auto h : mesh_.fh_range(f))
@@ -151,7 +161,7 @@ class Regularizer {
   }
   // The fan of v that holds its face f: walked both ways from f up to a cut.
   Fan fan(VertexHandle v, FaceHandle f) const {
-    if (interior(v)) return {static_cast<int>(mesh_.valence(v)), 4, options_.interior_weight};
+    if (interior(v)) return {valence(v), 4, options_.interior_weight};
     const HalfedgeHandle start = outgoing(v, f);
     Fan result;
     double angle = 0;
@@ -175,23 +185,26 @@ class Regularizer {
     result.ideal = std::max(1, static_cast<int>(std::lround(angle / (M_PI / 2))));
     return result;
   }
-  // Whether v keeps enough faces when its fan at f loses one: three at an
-  // interior vertex (two is a doublet), one in a fan at a cut.
-  bool can_lose_face(VertexHandle v, FaceHandle f) const {
-    return fan(v, f).faces >= (interior(v) ? 4 : 2);
-  }
   bool irregular(VertexHandle v) const {
     if (mesh_.is_isolated(v)) return false;
-    if (interior(v)) return mesh_.valence(v) != 4;
-    for (auto f : mesh_.vf_range(v)) {
-      const Fan fn = fan(v, f);
+    if (interior(v)) return valence(v) != 4;
+    // Each fan once: from the cut outgoing halfedge that starts it (the face
+    // on its left), or the one closed fan of a sheet without a cut.
+    bool cut = false;
+    for (auto h : mesh_.voh_range(v)) {
+      if (mesh_.is_boundary(h) || !cuts(h)) continue;
+      cut = true;
+      const Fan fn = fan(v, mesh_.face_handle(h));
       if (fn.faces != fn.ideal) return true;
     }
-    return false;
+    if (cut) return false;
+    const Fan fn = fan(v, *mesh_.vf_range(v).begin());
+    return fn.faces != fn.ideal;
   }
 
   // Orientation: the T0 normal at the face centroid, turned by its surface's
-  // sign; kept per face until its centroid moves.
+  // sign. The T0 normal and distance are kept per face for its last two
+  // centroids: an undone try restores the positions, and with them the older one.
   Vec3 reference_normal(FaceHandle f) {
     const int surface = quads_.surface(f);
     if (!projector_.has_surface(surface)) return Vec3(0, 0, 0);
@@ -199,13 +212,19 @@ class Regularizer {
     for (auto v : mesh_.fv_range(f)) c += mesh_.point(v);
     c /= 4;
     FaceT0& t = face_t0(f);
-    if (t.known && t.centroid == c) return t.normal;
-    t.offset = (projector_.onto_surface(c, surface, t.triangle) - c).norm();
+    if (!t.now.at(c)) {
+      if (t.before.at(c)) {
+        std::swap(t.now, t.before);
+      } else {
+        t.before = t.now;
+        t.now.offset = (projector_.onto_surface(c, surface, t.triangle) - c).norm();
+        t.now.known = true;
+        t.now.centroid = c;
+        t.now.normal = projector_.triangle_normal(t.triangle);
+      }
+    }
     auto it = orientation_.find(surface);
-    t.known = true;
-    t.centroid = c;
-    t.normal = projector_.triangle_normal(t.triangle) * (it == orientation_.end() ? 1.0 : it->second);
-    return t.normal;
+    return t.now.normal * (it == orientation_.end() ? 1.0 : it->second);
   }
   Vec3 principal_normal(const Quad& q) const {
     const Vec3 p[4] = {mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3])};
@@ -250,7 +269,7 @@ class Regularizer {
     RegionQuality q;
     for (FaceHandle f : faces) {
       q.min_sj = std::min(q.min_sj, face_sj(f));
-      q.offset = std::max(q.offset, face_t0(f).offset);
+      q.offset = std::max(q.offset, face_t0(f).now.offset);
     }
     return q;
   }
@@ -261,12 +280,17 @@ class Regularizer {
         for (auto f : mesh_.vf_range(v)) faces.push_back(f);
     return sorted_unique(std::move(faces));
   }
-  // The T0 triangle nearest a face's centroid (a search hint) and its normal there.
+  // The T0 triangle nearest a face's centroid (a search hint) and, for its
+  // last two centroids, the T0 normal (in T0's orientation) and distance there.
   struct FaceT0 {
+    struct Entry {
+      bool known = false;
+      Vec3 centroid, normal;
+      double offset = 0;  // distance of the centroid to T0
+      bool at(const Vec3& c) const { return known && centroid == c; }
+    };
     int triangle = -1;
-    bool known = false;  // normal and offset are the ones at centroid
-    Vec3 centroid, normal;
-    double offset = 0;   // distance of the centroid to T0
+    Entry now, before;
   };
   FaceT0& face_t0(FaceHandle f) {
     if (f.idx() >= static_cast<int>(face_t0_.size())) face_t0_.resize(mesh_.n_faces());
@@ -290,7 +314,7 @@ class Regularizer {
     std::vector<Quad> old_quads, new_quads;
     std::vector<int> old_surfaces;
     std::vector<FaceT0> old_t0;  // the old faces' T0 normals, valid again once they are back
-    std::map<std::pair<int, int>, EdgeMarks> marks;
+    std::vector<std::pair<std::pair<int, int>, EdgeMarks>> marks;  // per edge of the old faces, once
     std::vector<std::pair<VertexHandle, Vec3>> old_points;
     std::vector<std::pair<VertexHandle, int>> old_hints;
     std::vector<VertexHandle> new_vertices;
@@ -303,7 +327,7 @@ class Regularizer {
     return {std::min(a, b), std::max(a, b)};
   }
   std::vector<FaceHandle> add_quads(const std::vector<Quad>& quads, const std::vector<int>& surfaces, int seed,
-                                    const std::map<std::pair<int, int>, EdgeMarks>& marks);
+                                    const std::vector<std::pair<std::pair<int, int>, EdgeMarks>>& marks);
   bool replace(Edit& edit, const std::vector<FaceHandle>& old_faces, const std::vector<Quad>& new_quads);
   // Moves v to p, onto its T0 surface when `project`.
   void move(Edit& edit, VertexHandle v, const Vec3& p, bool project = true);
@@ -311,8 +335,8 @@ class Regularizer {
   void undo(std::vector<Edit>& edits) {
     for (auto it = edits.rbegin(); it != edits.rend(); ++it) undo(*it);
   }
-  bool finish(std::vector<Edit>& edits, const std::set<VertexHandle>& touched, const RegionQuality& before);
-  bool perform(const Candidate& c, Edit& edit, std::set<VertexHandle>& touched);
+  bool finish(std::vector<Edit>& edits, const std::vector<VertexHandle>& touched, const RegionQuality& before);
+  bool perform(const Candidate& c, Edit& edit, std::vector<VertexHandle>& touched, bool measure_before);
   bool apply(const Candidate& c);
   bool apply_pair(const Candidate& first);
   static bool is_doublet(const Candidate& c) { return c.kind == Candidate::Collapse && c.k == 2; }
@@ -345,7 +369,8 @@ class Regularizer {
   double offset_allowance_ = 0;          // options_.offset_rel times T0's bounding-box diagonal
   double floor_ = 0;                     // sj_floor, or the starting minimum sj when higher (keep_min)
   std::vector<char> dirty_;              // per vertex: worth trying (again) in the next sweep
-  std::vector<char> interior_;           // per vertex, see interior()
+  std::vector<char> interior_, free_;    // per vertex, see interior() and free()
+  std::vector<int> face_count_;          // per vertex, see valence()
   OpenMesh::EPropHandleT<bool> crease_;  // edges sharper than feature_angle at the start
   bool topology_changed_ = false;
 };
@@ -370,8 +395,22 @@ bool Regularizer::rotation(HalfedgeHandle shared, std::array<VertexHandle, 6>& H
 // quads) and v's split.
 void Regularizer::candidates_at(VertexHandle v, std::vector<Candidate>& out) const {
   const bool v_interior = interior(v);
-  const int n = static_cast<int>(mesh_.valence(v));
+  const int n = valence(v);
   std::vector<EdgeHandle> edges;  // seen: the edges v's quads share
+  // A fan at a cut is asked for by several candidates: each is walked once
+  // here (an interior one is just the kept valence).
+  std::vector<std::pair<std::pair<VertexHandle, FaceHandle>, Fan>> fans;
+  const auto fan = [&](VertexHandle u, FaceHandle f) {
+    if (interior(u)) return this->fan(u, f);
+    const std::pair<VertexHandle, FaceHandle> key(u, f);
+    for (const auto& known : fans)
+      if (known.first == key) return known.second;
+    fans.emplace_back(key, this->fan(u, f));
+    return fans.back().second;
+  };
+  // Whether u keeps enough faces when its fan at f loses one: three at an
+  // interior vertex (two is a doublet), one in a fan at a cut.
+  const auto can_lose_face = [&](VertexHandle u, FaceHandle f) { return fan(u, f).faces >= (interior(u) ? 4 : 2); };
   for (auto f : mesh_.vf_range(v)) {
     for (auto h : mesh_.fh_range(f)) {
       const EdgeHandle e = mesh_.edge_handle(h);
@@ -397,7 +436,7 @@ void Regularizer::candidates_at(VertexHandle v, std::vector<Candidate>& out) con
       const VertexHandle gone = q[i], kept = q[(i + 2) % 4], b = q[(i + 1) % 4], d = q[(i + 3) % 4];
       if (!free(gone) || mesh_.find_halfedge(gone, kept).is_valid()) continue;
       if (!can_lose_face(b, f) || !can_lose_face(d, f)) continue;
-      const int gone_valence = static_cast<int>(mesh_.valence(gone));
+      const int gone_valence = valence(gone);
       Candidate c(Candidate::Collapse);
       c.f = f;
       c.gone = i;
@@ -431,14 +470,15 @@ void Regularizer::candidates_at(VertexHandle v, std::vector<Candidate>& out) con
 // New faces take their edges' marks from `marks` (none for new edges) and
 // start their T0 searches at the triangle `seed`, one of a face they replace.
 std::vector<FaceHandle> Regularizer::add_quads(const std::vector<Quad>& quads, const std::vector<int>& surfaces, int seed,
-                                               const std::map<std::pair<int, int>, EdgeMarks>& marks) {
+                                               const std::vector<std::pair<std::pair<int, int>, EdgeMarks>>& marks) {
   std::vector<FaceHandle> added;
   for (const Quad& q : quads) {
-    const FaceHandle f = mesh_.add_face(std::vector<VertexHandle>(q.begin(), q.end()));
+    const FaceHandle f = mesh_.add_face(q.data(), q.size());
     if (!f.is_valid()) {
-      for (FaceHandle g : added) mesh_.delete_face(g, false);
+      for (FaceHandle g : added) remove_face(g);
       return {};
     }
+    for (VertexHandle v : q) ++face_count_[v.idx()];
     added.push_back(f);
   }
   for (std::size_t i = 0; i < added.size(); ++i) {
@@ -447,7 +487,8 @@ std::vector<FaceHandle> Regularizer::add_quads(const std::vector<Quad>& quads, c
     face_t0(added[i]).triangle = seed;
     for (auto h : mesh_.fh_range(added[i])) {
       const EdgeHandle e = mesh_.edge_handle(h);
-      auto it = marks.find(edge_key(h));
+      const auto key = edge_key(h);
+      const auto it = std::find_if(marks.begin(), marks.end(), [&](const auto& m) { return m.first == key; });
       mesh_.property(quads_.e_curve, e) = it == marks.end() ? kNone : it->second.curve;
       mesh_.property(crease_, e) = it != marks.end() && it->second.crease;
     }
@@ -464,10 +505,13 @@ bool Regularizer::replace(Edit& edit, const std::vector<FaceHandle>& old_faces, 
     edit.old_quads.push_back(quad(f));
     edit.old_surfaces.push_back(quads_.surface(f));
     edit.old_t0.push_back(face_t0(f));
-    for (auto h : mesh_.fh_range(f))
-      edit.marks[edge_key(h)] = {quads_.curve(mesh_.edge_handle(h)), mesh_.property(crease_, mesh_.edge_handle(h))};
+    for (auto h : mesh_.fh_range(f)) {
+      const auto key = edge_key(h);
+      if (std::none_of(edit.marks.begin(), edit.marks.end(), [&](const auto& m) { return m.first == key; }))
+        edit.marks.push_back({key, {quads_.curve(mesh_.edge_handle(h)), mesh_.property(crease_, mesh_.edge_handle(h))}});
+    }
   }
-  for (FaceHandle f : old_faces) mesh_.delete_face(f, false);
+  for (FaceHandle f : old_faces) remove_face(f);
   topology_changed_ = true;
   edit.seed = face_t0(old_faces.front()).triangle;
   if (!add_quads(new_quads, std::vector<int>(new_quads.size(), surface), edit.seed, edit.marks).empty()) {
@@ -487,7 +531,7 @@ void Regularizer::move(Edit& edit, VertexHandle v, const Vec3& p, bool project) 
 void Regularizer::undo(Edit& edit) {
   for (auto it = edit.old_points.rbegin(); it != edit.old_points.rend(); ++it) mesh_.set_point(it->first, it->second);
   for (auto it = edit.old_hints.rbegin(); it != edit.old_hints.rend(); ++it) hint(it->first) = it->second;
-  for (const Quad& q : edit.new_quads) mesh_.delete_face(mesh_.face_handle(mesh_.find_halfedge(q[0], q[1])), false);
+  for (const Quad& q : edit.new_quads) remove_face(mesh_.face_handle(mesh_.find_halfedge(q[0], q[1])));
   const std::vector<FaceHandle> restored = add_quads(edit.old_quads, edit.old_surfaces, edit.seed, edit.marks);
   if (restored.empty()) throw MeshingError("regularize: an undone operation could not restore its faces");
   for (std::size_t i = 0; i < restored.size(); ++i) face_t0(restored[i]) = edit.old_t0[i];
@@ -501,7 +545,7 @@ void Regularizer::undo(Edit& edit) {
 // moves are a fraction of an edge: the region stays near it in between), and
 // the plain sj of the region's quads is checked before the fold and offset
 // checks, which project their centroids: most operations fail it.
-bool Regularizer::finish(std::vector<Edit>& edits, const std::set<VertexHandle>& touched,
+bool Regularizer::finish(std::vector<Edit>& edits, const std::vector<VertexHandle>& touched,
                          const RegionQuality& before) {
   const std::vector<VertexHandle> region = region_of(touched);
   std::vector<VertexHandle> movers;
@@ -525,9 +569,12 @@ bool Regularizer::finish(std::vector<Edit>& edits, const std::set<VertexHandle>&
     return true;
   };
   bool kept = plain_sj_passes();
-  if (kept) {
-    const RegionQuality after = quality(faces);
-    kept = after.min_sj > 0 && after.min_sj >= required && after.offset <= std::max(before.offset, offset_allowance_);
+  // Fold and offset face by face: the first failure ends the check before
+  // the remaining centroids are projected.
+  const double limit = std::max(before.offset, offset_allowance_);
+  for (std::size_t i = 0; kept && i < faces.size(); ++i) {
+    const double sj = face_sj(faces[i]);
+    kept = sj > 0 && sj >= required && face_t0(faces[i]).now.offset <= limit;
   }
   if (kept) {
     for (const Edit& edit : edits)
@@ -544,17 +591,19 @@ bool Regularizer::finish(std::vector<Edit>& edits, const std::set<VertexHandle>&
 }
 
 // Applies c's change of topology (and the collapse's first placement),
-// adding the vertices it touches; false, with nothing changed, when c does not fit.
-bool Regularizer::perform(const Candidate& c, Edit& edit, std::set<VertexHandle>& touched) {
+// adding the vertices it touches; false, with nothing changed, when c does not
+// fit. With measure_before, edit.before is the quality around them first
+// (the second operation of a pair is checked against the first one's).
+bool Regularizer::perform(const Candidate& c, Edit& edit, std::vector<VertexHandle>& touched, bool measure_before) {
   std::vector<FaceHandle> old_faces;
   std::vector<Quad> new_quads;
-  std::set<VertexHandle> mine;
+  std::vector<VertexHandle> mine;
   VertexHandle& gone = edit.gone;
   switch (c.kind) {
     case Candidate::Rotate: {
       std::array<VertexHandle, 6> H;
       rotation(c.h, H);
-      mine.insert(H.begin(), H.end());
+      mine.assign(H.begin(), H.end());
       old_faces = {mesh_.face_handle(c.h), mesh_.opposite_face_handle(c.h)};
       auto quad_from = [&](int s) { return Quad{H[s % 6], H[(s + 1) % 6], H[(s + 2) % 6], H[(s + 3) % 6]}; };
       new_quads = {quad_from(c.k), quad_from(c.k + 3)};
@@ -568,8 +617,8 @@ bool Regularizer::perform(const Candidate& c, Edit& edit, std::set<VertexHandle>
       for (auto w : mesh_.vv_range(gone))
         if (w != q[(c.gone + 1) % 4] && w != q[(c.gone + 3) % 4] && mesh_.find_halfedge(kept, w).is_valid())
           return false;
-      mine.insert(q.begin(), q.end());
-      for (auto w : mesh_.vv_range(gone)) mine.insert(w);
+      mine.assign(q.begin(), q.end());
+      for (auto w : mesh_.vv_range(gone)) mine.push_back(w);
       old_faces.push_back(c.f);
       for (auto g : mesh_.vf_range(gone)) {
         if (g == c.f) continue;
@@ -593,6 +642,8 @@ bool Regularizer::perform(const Candidate& c, Edit& edit, std::set<VertexHandle>
       inner /= c.k - 1;
       const VertexHandle v1 = quads_.add_vertex((2 * mesh_.point(v) + inner) / 3);
       interior_.resize(mesh_.n_vertices(), 1);
+      free_.resize(mesh_.n_vertices(), 1);
+      face_count_.resize(mesh_.n_vertices(), 0);
       edit.new_vertices.push_back(v1);
       if (quads_.label(v) != kNone) quads_.set_label(v1, quads_.label(v));
       hint(v1) = hint(v);
@@ -606,15 +657,17 @@ bool Regularizer::perform(const Candidate& c, Edit& edit, std::set<VertexHandle>
       // The first fan face holds v -> b, so the new quad runs b -> v1.
       new_quads.push_back(Quad{b, v1, d, v});
       mine = {v, b, d};
-      for (auto w : mesh_.vv_range(v)) mine.insert(w);
+      for (auto w : mesh_.vv_range(v)) mine.push_back(w);
       break;
     }
   }
-  edit.before = quality(faces_around(region_of(mine)));
+  if (measure_before) edit.before = quality(faces_around(region_of(mine)));
   if (!replace(edit, old_faces, new_quads)) return false;
-  touched.insert(mine.begin(), mine.end());
-  touched.insert(edit.new_vertices.begin(), edit.new_vertices.end());
-  touched.erase(gone);
+  // Sorted: a pair looks for its second operation in this order.
+  touched.insert(touched.end(), mine.begin(), mine.end());
+  touched.insert(touched.end(), edit.new_vertices.begin(), edit.new_vertices.end());
+  touched.erase(std::remove(touched.begin(), touched.end(), gone), touched.end());
+  touched = sorted_unique(std::move(touched));
   if (c.kind == Candidate::Collapse) {
     const VertexHandle kept = edit.old_quads.front()[(c.gone + 2) % 4];
     if (free(kept)) move(edit, kept, (mesh_.point(kept) + mesh_.point(gone)) / 2);
@@ -627,8 +680,8 @@ bool Regularizer::perform(const Candidate& c, Edit& edit, std::set<VertexHandle>
 // smoothing's job, so it is not tried. A flat quad (sj 0 up to rounding) may go.
 bool Regularizer::apply(const Candidate& c) {
   std::vector<Edit> edits(1);
-  std::set<VertexHandle> touched;
-  if (!perform(c, edits[0], touched)) return false;
+  std::vector<VertexHandle> touched;
+  if (!perform(c, edits[0], touched, true)) return false;
   if (edits[0].before.min_sj < -kFlat) {
     undo(edits);
     return false;
@@ -642,8 +695,8 @@ bool Regularizer::apply(const Candidate& c) {
 // region, it makes the check, if anything, stricter.
 bool Regularizer::apply_pair(const Candidate& first) {
   std::vector<Edit> edits(1);
-  std::set<VertexHandle> touched;
-  if (!perform(first, edits[0], touched)) return false;
+  std::vector<VertexHandle> touched;
+  if (!perform(first, edits[0], touched, true)) return false;
   if (edits[0].before.min_sj < -kFlat) {
     undo(edits);
     return false;
@@ -656,7 +709,7 @@ bool Regularizer::apply_pair(const Candidate& first) {
     if (!best || c.delta < best->delta) best = &c;
   if (best && first.delta + best->delta < 0) {
     edits.emplace_back();
-    if (perform(*best, edits[1], touched)) {
+    if (perform(*best, edits[1], touched, false)) {
       if (!finish(edits, touched, edits[0].before)) return false;
       count(first);
       count(*best);
