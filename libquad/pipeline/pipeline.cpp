@@ -93,8 +93,11 @@ QuadModel pair_stage(Model& model, const SizeRequest& size, const PairOptions& o
   // Pairing turns two triangles into a quad whose edges are triangle edges:
   // edges up to 4h/3 give quads of edge length about h.
   RefineOptions refine;
-  refine.max_edge_length = size.resolve(model) * 4.0 / 3.0;
+  const double h = size.resolve(model);
+  refine.max_edge_length = h * 4.0 / 3.0;
+  const int first_added = static_cast<int>(model.mesh.n_vertices());
   refine_uniformly(model, refine);
+  collapse_short_edges(model, h / 8, h / 20, first_added);
   delaunay_flips(model);
   split_curve_ears(model);
   return pair_triangles(model, options, report);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "remesh/local_ops.hpp"
+
 namespace lq {
 
 int refine_uniformly(Model& model, const RefineOptions& options) {
@@ -27,6 +29,23 @@ int refine_uniformly(Model& model, const RefineOptions& options) {
     }
   }
   return added;
+}
+
+int collapse_short_edges(Model& model, double min_edge_length, double max_distance, int first_vertex) {
+  TriMesh& mesh = model.mesh;
+  const double limit2 = min_edge_length * min_edge_length;
+  CollapseOptions options;
+  options.max_distance = max_distance;
+  int removed = 0;
+  const int end = static_cast<int>(mesh.n_vertices());  // a collapse adds no vertex
+  for (int i = std::max(first_vertex, 0); i < end; ++i) {
+    const VertexHandle v(i);
+    if (mesh.status(v).deleted() || vertex_role(model, v) == VertexRole::fixed) continue;
+    bool short_edge = false;
+    for (auto h : mesh.voh_range(v)) short_edge = short_edge || mesh.calc_edge_sqr_length(h) < limit2;
+    if (short_edge && collapse_vertex(model, v, options)) ++removed;
+  }
+  return removed;
 }
 
 int split_curve_ears(Model& model, double min_angle_degrees) {

@@ -16,6 +16,13 @@ struct RefineOptions {
 // number of vertices added.
 int refine_uniformly(Model& model, const RefineOptions& options);
 
+// Needles: a vertex of index first_vertex or above (those a refinement
+// added) with an edge shorter than min_edge_length is removed by a collapse
+// (collapse_vertex and its checks, the removed vertex within max_distance of
+// what replaces it), one pass over the vertices. Splits of nearly parallel
+// long edges of T0 crowd their midpoints. Returns the vertices removed.
+int collapse_short_edges(Model& model, double min_edge_length, double max_distance, int first_vertex);
+
 // A triangle (a, m, b) whose two edges at m are curve edges, with a wide angle
 // at m, would pair into a quad that is flat at m: splits its third edge, so
 // that m gets an interior edge. Returns the number of splits.

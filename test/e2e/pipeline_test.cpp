@@ -175,12 +175,7 @@ TEST_CASE("dev models mesh to valid all-quad meshes: frontal method", "[e2e][dev
 }
 
 TEST_CASE("dev models mesh to valid all-quad meshes: direct method", "[e2e][dev]") {
-  // Open work of the bipartite issue: the direct pairing of the refined input
-  // still leaves one bow tie on thingi 73342 (refined slivers that smoothing
-  // does not undo).
-  OpenWork open;
-  open.validity = {"bad_thingi10k_73342.stl"};
-  check_dev_models(Method::direct, open);
+  check_dev_models(Method::direct, OpenWork{});
 }
 
 namespace {
