@@ -8,7 +8,6 @@
 #include <limits>
 #include <optional>
 #include <string>
-#include <unordered_map>
 
 #include "core/error.hpp"
 #include "quality/triangle_tree.hpp"
