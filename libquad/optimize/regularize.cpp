@@ -18,6 +18,7 @@ namespace {
 
 constexpr int kNone = QuadModel::kNone;
 constexpr double kFlat = 1e-9;  // |sj| below this is a flat quad, not an inverted one
+constexpr double kPrecheckMargin = 0.1;  // sj a try may miss by before its last relaxation is projected
 using Quad = std::array<VertexHandle, 4>;
 
 // Whether the few handles of an operation are all different (no allocation:
@@ -207,7 +208,8 @@ class Regularizer {
   // centroids: an undone try restores the positions, and with them the older one.
   Vec3 reference_normal(FaceHandle f) {
     const int surface = quads_.surface(f);
-    if (!projector_.has_surface(surface)) return Vec3(0, 0, 0);
+    const double sign = surface >= 0 && surface < static_cast<int>(sign_.size()) ? sign_[surface] : 0;
+    if (sign == 0) return Vec3(0, 0, 0);
     Vec3 c(0, 0, 0);
     for (auto v : mesh_.fv_range(f)) c += mesh_.point(v);
     c /= 4;
@@ -223,8 +225,7 @@ class Regularizer {
         t.now.normal = projector_.triangle_normal(t.triangle);
       }
     }
-    auto it = orientation_.find(surface);
-    return t.now.normal * (it == orientation_.end() ? 1.0 : it->second);
+    return t.now.normal * sign;
   }
   Vec3 principal_normal(const Quad& q) const {
     const Vec3 p[4] = {mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3])};
@@ -247,17 +248,31 @@ class Regularizer {
     }
   }
   // T0 and the quads may be wound oppositely: each surface takes the majority
-  // orientation of its quads against T0.
+  // orientation of its quads against T0. Each face's first T0 search starts
+  // at the triangle of a neighbour found before: a box search around it
+  // instead of a nearest-boxes one.
   void orient_surfaces() {
+    for (auto f : mesh_.faces()) sign_.resize(std::max<int>(sign_.size(), quads_.surface(f) + 1), 0);
+    for (int surface = 0; surface < static_cast<int>(sign_.size()); ++surface)
+      sign_[surface] = projector_.has_surface(surface) ? 1 : 0;
     std::map<int, int> votes;
-    for (auto f : mesh_.faces())
+    for (auto f : mesh_.faces()) {
+      for (auto g : mesh_.ff_range(f))
+        if (face_t0(g).triangle >= 0 && quads_.surface(g) == quads_.surface(f)) {
+          face_t0(f).triangle = face_t0(g).triangle;
+          break;
+        }
       votes[quads_.surface(f)] += OpenMesh::dot(principal_normal(quad(f)), reference_normal(f)) >= 0 ? 1 : -1;
-    for (const auto& [surface, vote] : votes) orientation_[surface] = vote >= 0 ? 1.0 : -1.0;
+    }
+    for (const auto& [surface, vote] : votes)
+      if (surface >= 0 && sign_[surface] != 0) sign_[surface] = vote >= 0 ? 1 : -1;
   }
-  // Verdict's sj, or -1 for a quad folded over T0 (its principal normal against T0's).
+  // Whether a quad's principal normal is against T0's at its centroid.
+  bool folded(FaceHandle f) { return OpenMesh::dot(principal_normal(quad(f)), reference_normal(f)) < 0; }
+  // Verdict's sj, or -1 for a quad folded over T0.
   double face_sj(FaceHandle f) {
+    if (folded(f)) return -1;
     const Quad q = quad(f);
-    if (OpenMesh::dot(principal_normal(q), reference_normal(f)) < 0) return -1;
     return scaled_jacobian(mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3]));
   }
   // The minimum sj of some faces and the largest distance of their centroids to T0.
@@ -331,6 +346,7 @@ class Regularizer {
   bool replace(Edit& edit, const std::vector<FaceHandle>& old_faces, const std::vector<Quad>& new_quads);
   // Moves v to p, onto its T0 surface when `project`.
   void move(Edit& edit, VertexHandle v, const Vec3& p, bool project = true);
+  void restore_moves(Edit& edit, std::size_t from);
   void undo(Edit& edit);
   void undo(std::vector<Edit>& edits) {
     for (auto it = edits.rbegin(); it != edits.rend(); ++it) undo(*it);
@@ -365,7 +381,7 @@ class Regularizer {
   RegularizeReport& report_;
   std::vector<int> hints_;       // per vertex: t0 triangle of its last projection
   std::vector<FaceT0> face_t0_;  // per face
-  std::map<int, double> orientation_;  // per surface: +1 or -1
+  std::vector<double> sign_;  // per surface id: its orientation against T0, +1 or -1; 0 where T0 has no such surface
   double offset_allowance_ = 0;          // options_.offset_rel times T0's bounding-box diagonal
   double floor_ = 0;                     // sj_floor, or the starting minimum sj when higher (keep_min)
   std::vector<char> dirty_;              // per vertex: worth trying (again) in the next sweep
@@ -528,9 +544,18 @@ void Regularizer::move(Edit& edit, VertexHandle v, const Vec3& p, bool project) 
   mesh_.set_point(v, project ? projector_.onto_surface(p, quads_.surface(*mesh_.vf_range(v).begin()), hint(v)) : p);
 }
 
+// Takes back the moves of an edit from the `from`-th on, last first.
+void Regularizer::restore_moves(Edit& edit, std::size_t from) {
+  while (edit.old_points.size() > from) {
+    mesh_.set_point(edit.old_points.back().first, edit.old_points.back().second);
+    hint(edit.old_hints.back().first) = edit.old_hints.back().second;
+    edit.old_points.pop_back();
+    edit.old_hints.pop_back();
+  }
+}
+
 void Regularizer::undo(Edit& edit) {
-  for (auto it = edit.old_points.rbegin(); it != edit.old_points.rend(); ++it) mesh_.set_point(it->first, it->second);
-  for (auto it = edit.old_hints.rbegin(); it != edit.old_hints.rend(); ++it) hint(it->first) = it->second;
+  restore_moves(edit, 0);
   for (const Quad& q : edit.new_quads) remove_face(mesh_.face_handle(mesh_.find_halfedge(q[0], q[1])));
   const std::vector<FaceHandle> restored = add_quads(edit.old_quads, edit.old_surfaces, edit.seed, edit.marks);
   if (restored.empty()) throw MeshingError("regularize: an undone operation could not restore its faces");
@@ -551,31 +576,45 @@ bool Regularizer::finish(std::vector<Edit>& edits, const std::vector<VertexHandl
   std::vector<VertexHandle> movers;
   for (VertexHandle v : region)
     if (!mesh_.status(v).deleted() && free(v)) movers.push_back(v);
-  for (int iteration = 0; iteration < options_.relax_iterations; ++iteration)
+  const std::vector<FaceHandle> faces = faces_around(region);
+  const double required = std::min(before.min_sj, floor_);
+  const auto plain_sj_passes = [&](double margin) {
+    for (FaceHandle f : faces) {
+      const Quad q = quad(f);
+      const double sj = scaled_jacobian(mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3]));
+      if (sj <= -margin || sj < required - margin) return false;
+    }
+    return true;
+  };
+  const auto relax = [&](bool project) {
     for (VertexHandle v : movers) {
       Vec3 centre(0, 0, 0);
       int neighbours = 0;
       for (auto w : mesh_.vv_range(v)) centre += mesh_.point(w), ++neighbours;
-      move(edits.back(), v, centre / neighbours, iteration + 1 == options_.relax_iterations);
+      move(edits.back(), v, centre / neighbours, project);
     }
-  const std::vector<FaceHandle> faces = faces_around(region);
-  const double required = std::min(before.min_sj, floor_);
-  const auto plain_sj_passes = [&] {
-    for (FaceHandle f : faces) {
-      const Quad q = quad(f);
-      const double sj = scaled_jacobian(mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3]));
-      if (sj <= 0 || sj < required) return false;
-    }
-    return true;
   };
-  bool kept = plain_sj_passes();
-  // Fold and offset face by face: the first failure ends the check before
-  // the remaining centroids are projected.
-  const double limit = std::max(before.offset, offset_allowance_);
-  for (std::size_t i = 0; kept && i < faces.size(); ++i) {
-    const double sj = face_sj(faces[i]);
-    kept = sj > 0 && sj >= required && face_t0(faces[i]).now.offset <= limit;
+  bool kept = true;
+  if (options_.relax_iterations > 0) {
+    for (int iteration = 1; iteration < options_.relax_iterations; ++iteration) relax(false);
+    // The last iteration is first made without projection: a try whose plain
+    // sj is then clearly short is undone before any T0 search. Projection
+    // moves a vertex by a small fraction of an edge: on the dev models no kept
+    // try was within kPrecheckMargin of failing this.
+    const std::size_t unprojected = edits.back().old_points.size();
+    relax(false);
+    kept = plain_sj_passes(kPrecheckMargin);
+    restore_moves(edits.back(), unprojected);
+    if (kept) relax(true);
   }
+  kept = kept && plain_sj_passes(0);
+  // Fold and offset face by face (the sj bound holds now): the first failure
+  // ends the check before the remaining centroids are projected. Newest
+  // faces first: the edits' own faces, which have the highest handles, are
+  // the likeliest to fail.
+  const double limit = std::max(before.offset, offset_allowance_);
+  for (auto f = faces.rbegin(); kept && f != faces.rend(); ++f)
+    kept = !folded(*f) && face_t0(*f).now.offset <= limit;
   if (kept) {
     for (const Edit& edit : edits)
       if (edit.gone.is_valid()) mesh_.delete_vertex(edit.gone, false);

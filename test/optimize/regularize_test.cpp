@@ -123,6 +123,27 @@ TEST_CASE("a grid with one edge rotated gets it rotated back", "[regularize]") {
   check_regular(quads, before);
 }
 
+TEST_CASE("the rotated edge comes back under 0, 1 or 3 relaxation iterations", "[regularize]") {
+  // The relaxation's last iteration is first made unprojected as a quick
+  // check, then again projected; with none, the rotation alone is checked.
+  for (int iterations : {0, 1, 3}) {
+    INFO("relax_iterations " << iterations);
+    Grid grid;
+    using G = Grid;
+    grid.faces[G::cell(3, 3)] = {G::id(3, 3), G::id(4, 3), G::id(5, 3), G::id(3, 4)};
+    grid.faces[G::cell(4, 3)] = {G::id(5, 3), G::id(5, 4), G::id(4, 4), G::id(3, 4)};
+    QuadModel quads = build(grid);
+    const Boundary before = boundary_of(quads);
+    RegularizeOptions options;
+    options.relax_iterations = iterations;
+    const RegularizeReport report = regularize_quads(quads, square_t0(), options);
+    CHECK(report.irregular_after == 0);
+    CHECK(report.edges_rotated == 1);
+    CHECK(report.undone == 0);
+    check_regular(quads, before);
+  }
+}
+
 TEST_CASE("a 3-3 diamond (a split vertex) is collapsed away", "[regularize]") {
   Grid grid;
   using G = Grid;
