@@ -31,7 +31,11 @@ struct RemeshOptions {
   double max_distance_rel = 1.8e-3;
   SwapCheck swap;        // swaps that help collapses and the final quality swaps
   int max_passes = 8;    // collapse-swap passes; the paper needs two at most on most models
-  int max_swaps_per_edge = 4;  // final quality swaps: a bound, not a tuning knob
+  // Swaps of one edge in a round of Delaunay or quality swaps: a bound for
+  // termination. Lawson's swaps may pass over one edge many times where a
+  // fan of slivers unzips (thingi10k_138207's insertions into two long
+  // triangles: 4 left 427 Delaunay violations there, and sliver quads).
+  int max_swaps_per_edge = 32;
 };
 
 struct RemeshReport {

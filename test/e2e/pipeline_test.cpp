@@ -7,12 +7,10 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
-#include <set>
 #include <sstream>
 #include <string>
 #include <sys/stat.h>
 
-#include "core/error.hpp"
 #include "core/shapes.hpp"
 #include "pipeline/pipeline.hpp"
 #include "test_support.hpp"
@@ -39,28 +37,15 @@ Meshed mesh_file(const std::string& path, double size_rel, Method method = Metho
   return m;
 }
 
-// Which bars a model is held to: all of them, except where work is still open.
-struct Bars {
-  bool validity = true;  // no quad with sj <= 0
-  bool distance = true;  // Hausdorff distance to T0 below 0.5% of the diagonal
-  bool topology = true;  // surfaces, curves, corners and sheets
-};
-
 // The quality bars every model is held to (DESIGN.md, "Quality bars").
-void check_bars(const Meshed& m, const std::string& name, Bars bars = {}) {
+void check_bars(const Meshed& m, const std::string& name) {
   INFO(name);
   const QualityReport q = measure_quality(m.quads, m.input);
   CHECK(q.all_quad());
   CHECK(q.non_quads == 0);
-  if (bars.validity) {
-    CHECK(q.inverted == 0);
-    CHECK(q.sj_min > 0);
-  } else if (q.inverted == 0 && q.sj_min > 0) {
-    WARN(name << " is valid now: take it off the open list");
-  }
-  if (bars.distance) CHECK(q.hausdorff_rel < 0.005);
-  else if (q.hausdorff_rel < 0.005) WARN(name << " is within the distance bar now: take it off the open list");
-  if (!bars.topology) return;
+  CHECK(q.inverted == 0);
+  CHECK(q.sj_min > 0);
+  CHECK(q.hausdorff_rel < 0.005);
 
   // Topology of every surface: Euler characteristic and boundary loops.
   const auto before = surface_topology(m.input);
@@ -131,51 +116,25 @@ TEST_CASE("bundled models at a coarse size", "[e2e]") {
 
 namespace {
 
-// Which dev models are still open for one method, and why.
-struct OpenWork {
-  std::set<std::string> validity;  // quads with sj <= 0 remain
-  std::set<std::string> distance;  // Hausdorff distance above the bar
-  std::set<std::string> topology;  // curve sheets not reproduced
-  std::set<std::string> refused;   // a valid (if defective) input refused with exit 3: a bug still open
-};
-
-// Every dev model, held to every bar except the open work listed; a listed
-// model must still mesh all-quad, and a warning says when it passes.
-void check_dev_models(Method method, const OpenWork& open) {
+// Every dev model (defective ones included: they must mesh, not be refused),
+// held to every bar.
+void check_dev_models(Method method) {
   const auto files = dev_models();
   if (files.empty()) {
     WARN("dev models absent: skipped");
     return;
   }
-  for (const std::string& path : files) {
-    const std::string name = file_name(path);
-    Bars bars;
-    bars.validity = !open.validity.count(name);
-    bars.distance = !open.distance.count(name);
-    bars.topology = !open.topology.count(name);
-    try {
-      check_bars(mesh_file(path, 0.01, method), path, bars);
-      if (open.refused.count(name)) WARN(name << " meshes now: take it off the refused list");
-    } catch (const InputError& e) {
-      INFO(path << ": " << e.what());
-      CHECK(open.refused.count(name));
-    }
-  }
+  for (const std::string& path : files) check_bars(mesh_file(path, 0.01, method), path);
 }
 
 }  // namespace
 
 TEST_CASE("dev models mesh to valid all-quad meshes: frontal method", "[e2e][dev]") {
-  // Open work of the bipartite and quality issues: on thingi 138207 one quad
-  // among needles in a flat strip along curves stays inverted (smoothing may
-  // only collapse free surface corners).
-  OpenWork open;
-  open.validity = {"bad_thingi10k_138207.stl"};
-  check_dev_models(Method::frontal, open);
+  check_dev_models(Method::frontal);
 }
 
 TEST_CASE("dev models mesh to valid all-quad meshes: direct method", "[e2e][dev]") {
-  check_dev_models(Method::direct, OpenWork{});
+  check_dev_models(Method::direct);
 }
 
 namespace {
