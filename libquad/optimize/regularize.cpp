@@ -66,6 +66,16 @@ class Regularizer {
     mark_creases();
     mark_interior();
     orient_surfaces();
+    // A vertex's first T0 search starts at the triangle of its first face by
+    // handle (not by the halfedge order, which differs between a mesh read
+    // back from a file and the one the pipeline holds).
+    hints_.assign(mesh_.n_vertices(), -1);
+    for (auto v : mesh_.vertices()) {
+      FaceHandle first;
+      for (auto f : mesh_.vf_range(v))
+        if (!first.is_valid() || f < first) first = f;
+      if (first.is_valid()) hints_[v.idx()] = face_t0(first).triangle;
+    }
     offset_allowance_ = options.offset_rel * bbox_diagonal(t0.mesh);
     floor_ = options.sj_floor;
     if (options.keep_min) {
