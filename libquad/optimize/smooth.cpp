@@ -195,8 +195,7 @@ class Smoother {
     Vec3 reference(0, 0, 0);
     if (projector_.has_surface(surface)) {
       int& h = face_hints_[f.idx()];
-      const Vec3 c = centroid(f);
-      offsets_[f.idx()] = (projector_.onto_surface(c, surface, h) - c).norm();
+      offsets_[f.idx()] = centroid_offset(f, surface, h);
       auto it = orientation_.find(surface);
       reference = projector_.triangle_normal(h) * (it == orientation_.end() ? 1.0 : it->second);
     }
@@ -288,16 +287,19 @@ class Smoother {
   // The largest distance of the faces' centroids to T0. A move may not raise
   // it above both closeness_ and what it was: moves that raise the quality
   // by lifting quads off the surface are not taken.
-  double max_offset(const std::vector<FaceHandle>& faces) {
+  double max_offset(const std::vector<FaceHandle>& faces) const {
     double offset = 0;
     for (FaceHandle f : faces) {
       const int surface = quads_.surface(f);
-      if (!projector_.has_surface(surface)) continue;
-      int h = face_hints_[f.idx()];
-      const Vec3 c = centroid(f);
-      offset = std::max(offset, (projector_.onto_surface(c, surface, h) - c).norm());
+      int hint = face_hints_[f.idx()];  // a trial: the face's own hint stays
+      if (projector_.has_surface(surface)) offset = std::max(offset, centroid_offset(f, surface, hint));
     }
     return offset;
+  }
+  // The distance of f's centroid to `surface` of T0; `hint` as in T0Projector.
+  double centroid_offset(FaceHandle f, int surface, int& hint) const {
+    const Vec3 c = centroid(f);
+    return (projector_.onto_surface(c, surface, hint) - c).norm();
   }
   double local_min_sj(const std::vector<FaceHandle>& faces) {
     double sj = std::numeric_limits<double>::max();
