@@ -101,16 +101,20 @@ void check_regular(const QuadModel& quads, const Boundary& before) {
   for (auto v : quads.mesh.vertices()) CHECK(std::abs(quads.mesh.point(v)[2]) < 1e-12);
 }
 
-}  // namespace
-
-TEST_CASE("a grid with one edge rotated gets it rotated back", "[regularize]") {
+// Cells (3,3) and (4,3) share the edge (4,3)-(4,4); the hexagon's other
+// diagonal (5,3)-(3,4) splits it into two parallelograms.
+QuadModel grid_with_a_rotated_edge() {
   Grid grid;
-  // Cells (3,3) and (4,3) share the edge (4,3)-(4,4); the hexagon's other
-  // diagonal (5,3)-(3,4) splits it into two parallelograms.
   using G = Grid;
   grid.faces[G::cell(3, 3)] = {G::id(3, 3), G::id(4, 3), G::id(5, 3), G::id(3, 4)};
   grid.faces[G::cell(4, 3)] = {G::id(5, 3), G::id(5, 4), G::id(4, 4), G::id(3, 4)};
-  QuadModel quads = build(grid);
+  return build(grid);
+}
+
+}  // namespace
+
+TEST_CASE("a grid with one edge rotated gets it rotated back", "[regularize]") {
+  QuadModel quads = grid_with_a_rotated_edge();
   REQUIRE(measure_quality(quads).irregular_interior == 4);
   const Boundary before = boundary_of(quads);
 
@@ -128,11 +132,7 @@ TEST_CASE("the rotated edge comes back under 0, 1 or 3 relaxation iterations", "
   // check, then again projected; with none, the rotation alone is checked.
   for (int iterations : {0, 1, 3}) {
     INFO("relax_iterations " << iterations);
-    Grid grid;
-    using G = Grid;
-    grid.faces[G::cell(3, 3)] = {G::id(3, 3), G::id(4, 3), G::id(5, 3), G::id(3, 4)};
-    grid.faces[G::cell(4, 3)] = {G::id(5, 3), G::id(5, 4), G::id(4, 4), G::id(3, 4)};
-    QuadModel quads = build(grid);
+    QuadModel quads = grid_with_a_rotated_edge();
     const Boundary before = boundary_of(quads);
     RegularizeOptions options;
     options.relax_iterations = iterations;
