@@ -51,6 +51,11 @@ double delaunay_excess(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
 // swaps back and forth over rounding.
 constexpr double kMinSwapGain = 1e-6;
 
+// A vertex this close to a plane (times T0's bounding-box diagonal) lies in
+// it: far below the distance bar (1.8e-3), above the rounding of points cut
+// from T0 faces.
+constexpr double kFlatTolerance = 1e-9;
+
 // Whether a triangle fits T0, by a key of its vertices: open addressing with
 // linear probing in one array (std::unordered_map's node per entry made its
 // lookups cache misses: a quarter of the Delaunay swaps' time on the beetle).
@@ -95,6 +100,7 @@ class Remesher {
     mesh_.add_property(original_);
     mesh_.add_property(vertex_t0_);
     mesh_.add_property(face_t0_);
+    mesh_.add_property(flat_on_t0_);
     for (auto v : mesh_.vertices()) {
       mesh_.property(original_, v) = 1;
       const auto f = *mesh_.vf_range(v).begin();
@@ -107,6 +113,7 @@ class Remesher {
     t0_radius_.resize(mesh_.n_faces());
     for (auto f : mesh_.faces()) {
       mesh_.property(face_t0_, f) = f.idx();
+      mesh_.property(flat_on_t0_, f) = 1;
       int k = 0;
       for (auto u : mesh_.fv_range(f)) t0_corners_[f.idx()][k++] = mesh_.point(u);
       const auto& c = t0_corners_[f.idx()];
@@ -125,6 +132,7 @@ class Remesher {
       }
     }
     t0_tree_.emplace(mesh_);
+    mark_folded_t0();
     for (auto e : mesh_.edges()) {
       const HalfedgeHandle h = mesh_.halfedge_handle(e, mesh_.is_boundary(mesh_.halfedge_handle(e, 0)) ? 1 : 0);
       t0_edges_.push_back({mesh_.point(mesh_.from_vertex_handle(h)), mesh_.point(mesh_.to_vertex_handle(h)),
@@ -134,6 +142,22 @@ class Remesher {
     cos_fit_ = std::cos(options.collapse.max_reference_angle * kDegree);
     collapse_ = options.collapse;
     collapse_.max_distance = options.max_distance_rel * diagonal_;
+  }
+
+  // T0 faces around a vertex of an edge where T0 folds back onto itself
+  // (normals opposite; on defective models like the beetle): there the
+  // nearest T0 face of a point is a tie between two sheets, and only the full
+  // fit test looks at both.
+  void mark_folded_t0() {
+    constexpr double kFoldedBack = -0.99;
+    t0_folded_.assign(mesh_.n_faces(), 0);
+    for (auto e : mesh_.edges()) {
+      const FaceHandle f = mesh_.face_handle(mesh_.halfedge_handle(e, 0));
+      const FaceHandle g = mesh_.face_handle(mesh_.halfedge_handle(e, 1));
+      if (!f.is_valid() || !g.is_valid() || (t0_normals_[f.idx()] | t0_normals_[g.idx()]) > kFoldedBack) continue;
+      for (int side = 0; side < 2; ++side)
+        for (auto u : mesh_.vf_range(mesh_.to_vertex_handle(mesh_.halfedge_handle(e, side)))) t0_folded_[u.idx()] = 1;
+    }
   }
 
   RemeshResult run() {
@@ -292,6 +316,7 @@ class Remesher {
   // before whose witness the replaced faces hold (each removed original is a
   // witness held by the face nearest to it, handed on by every later change).
   bool change_fits(const LocalChange& change) const {
+    if (in_flat_t0(change.before, change.removed)) return true;
     for (const NewTriangle& t : change.after)
       if (!triangle_fits(t)) return false;
     const auto covered = [&](const Vec3& w) {
@@ -305,6 +330,31 @@ class Remesher {
       if (f.idx() < int(face_witnesses_.size()))
         for (int w : face_witnesses_[f.idx()])
           if (!covered(witnesses_[w])) return false;
+    return true;
+  }
+
+  // Whether a change of `faces` stays where T0 is flat: every face lies on T0
+  // (flat_on_t0_), facing the same way, every vertex of them in the plane of
+  // one T0 face, and a collapse removes a surface vertex. The change's own tests keep every new
+  // triangle's orientation, so the new triangles tile what the old ones did
+  // (the swapped quad, the removed vertex's star): they lie on T0, over the
+  // removed vertex and the witnesses, and no sample needs a T0 search. Most
+  // changes on CAD models are such (the Delaunay swaps inside a cut T0 face).
+  bool in_flat_t0(const std::vector<FaceHandle>& faces, VertexHandle removed) const {
+    if (faces.empty()) return false;
+    if (removed.is_valid() && vertex_role(model_, removed) != VertexRole::surface) return false;
+    const int plane = mesh_.property(face_t0_, faces.front());
+    const Vec3& origin = t0_corners_[plane][0];
+    const Vec3& normal = t0_normals_[plane];
+    const double tolerance = kFlatTolerance * diagonal_;
+    for (FaceHandle f : faces) {
+      // A face on the other side (a sheet folded back onto itself, as on the
+      // beetle) would not tile with the others.
+      const int under = mesh_.property(face_t0_, f);
+      if (!mesh_.property(flat_on_t0_, f) || t0_folded_[under] || (t0_normals_[under] | normal) < 0.5) return false;
+      for (auto u : mesh_.fv_range(f))
+        if (std::abs((mesh_.point(u) - origin) | normal) > tolerance) return false;
+    }
     return true;
   }
 
@@ -348,7 +398,10 @@ class Remesher {
       for (auto f : mesh_.vf_range(c)) fan.push_back(f);
       removed.push_back(mesh_.point(c));
     });
+    const bool flat = in_flat_t0(fan, v);
     if (!collapse_vertex(model_, v, collapse_, reference_, fit_)) return false;
+    for (FaceHandle f : fan)
+      if (!mesh_.status(f).deleted()) mesh_.property(flat_on_t0_, f) = flat;
     std::vector<int> moving = take_witnesses(fan);
     for (const Vec3& x : removed) {
       moving.push_back(static_cast<int>(witnesses_.size()));
@@ -363,7 +416,9 @@ class Remesher {
     const std::vector<FaceHandle> pair = {mesh_.face_handle(mesh_.halfedge_handle(e, 0)),
                                           mesh_.face_handle(mesh_.halfedge_handle(e, 1))};
     const std::vector<int> moving = take_witnesses(pair);
+    const bool flat = in_flat_t0(pair, VertexHandle());
     mesh_.flip(e);
+    for (FaceHandle f : pair) mesh_.property(flat_on_t0_, f) = flat;
     hand_over(pair, moving);
   }
 
@@ -771,6 +826,7 @@ class Remesher {
     mesh_.remove_property(original_);
     mesh_.remove_property(vertex_t0_);
     mesh_.remove_property(face_t0_);
+    mesh_.remove_property(flat_on_t0_);
     return result;
   }
 
@@ -782,6 +838,7 @@ class Remesher {
   OpenMesh::VPropHandleT<char> original_;  // a T0 vertex still to be removed
   OpenMesh::VPropHandleT<int> vertex_t0_;  // the T0 face the vertex lies on
   OpenMesh::FPropHandleT<int> face_t0_;    // the T0 face this triangle was cut from (or began as)
+  OpenMesh::FPropHandleT<char> flat_on_t0_;  // the triangle lies on T0, in the plane of its T0 face (see in_flat_t0)
   std::vector<std::array<Vec3, 3>> t0_corners_;
   std::vector<Vec3> t0_normals_;
   std::vector<Vec3> t0_centre_;     // per T0 face: its centroid ...
@@ -789,6 +846,7 @@ class Remesher {
   std::vector<std::vector<FaceHandle>> pieces_;  // per T0 face: the faces cut from it (while inserting)
   std::vector<FaceHandle> last_piece_;           // per T0 face: where its last point fell
   std::size_t faces_seen_ = 0;                   // faces already in pieces_
+  std::vector<char> t0_folded_;  // per T0 face: next to a fold-back of T0 (mark_folded_t0)
   std::vector<std::array<int, 3>> t0_adjacent_;  // per T0 face: its neighbours across its edges (-1: none)
   std::optional<TriangleTree> t0_tree_;
   static constexpr std::uint64_t kKeyBase = std::uint64_t(1) << 21;  // a triangle's key: 3 vertex indices below it
