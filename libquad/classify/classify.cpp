@@ -135,6 +135,29 @@ bool is_sharp(const TriMesh& mesh, const std::vector<Vec3>& normals, EdgeHandle 
   return scale > 0 && (n0 | n1) < cos_threshold * scale;
 }
 
+// Whether v (off every feature, so its fan is closed) is the tip of a cone:
+// its angle defect above min_defect (radians) and v farther than min_height
+// from the plane through the centroid of its link, normal to its fan. Such a
+// tip stands out of any fan of points around it, so it must stay a vertex.
+bool is_cone_tip(const TriMesh& mesh, const std::vector<Vec3>& normals, VertexHandle v, double min_defect,
+                 double min_height) {
+  const Vec3& tip = mesh.point(v);
+  double angle_sum = 0;
+  Vec3 normal(0, 0, 0), centroid(0, 0, 0);
+  int valence = 0;
+  for (auto h : mesh.voh_range(v)) {
+    if (h.is_boundary()) return false;
+    const Vec3 a = mesh.point(h.to()) - tip, b = mesh.point(h.next().to()) - tip;
+    angle_sum += std::atan2((a % b).norm(), a | b);  // 0 for a zero-length edge: no angle
+    normal += normals[h.face().idx()];
+    centroid += mesh.point(h.to());
+    ++valence;
+  }
+  if (valence < 3 || 2 * M_PI - angle_sum <= min_defect) return false;
+  const double area2 = normal.norm();
+  return area2 > 0 && std::abs((tip - centroid / valence) | normal) > min_height * area2;
+}
+
 // Input tags renumbered 0..n-1 in ascending tag order (names follow); false,
 // leaving the outputs alone, when some face has no tag.
 bool input_surfaces(const Model& model, std::vector<int>& face_surface, std::vector<std::string>& names,
@@ -243,7 +266,8 @@ ClassifyReport classify(Model& model, const ClassifyOptions& options) {
   for (auto e : mesh.edges())
     if (!e.deleted() && model.is_curve(e)) input_curve[edges.of_mesh_edge[e.idx()]] = model.curve(e);
   std::vector<char> feature(edges.size(), 0);
-  for (int e = 0; e < edges.size(); ++e) feature[e] = input_curve[e] != kNone;
+  bool has_input_curves = false;
+  for (int e = 0; e < edges.size(); ++e) has_input_curves |= feature[e] = input_curve[e] != kNone;
   for (int e = 0; e < edges.size(); ++e) {
     if (edges.is_open_boundary(e) || edges.is_seam(e)) feature[e] = 1;
     report.nonmanifold_edges += edges.is_nonmanifold(e);
@@ -254,9 +278,10 @@ ClassifyReport classify(Model& model, const ClassifyOptions& options) {
   int num_surfaces = 0;
   report.input_surfaces =
       options.use_input_surfaces && input_surfaces(model, face_surface, names, num_surfaces);
-  if (!report.input_surfaces || options.detect_angle_features_in_tagged_surfaces) {
+  // Tags with curves (CAD) give the creases; tags without any say nothing about them.
+  const std::vector<Vec3> normals = face_normals(mesh);
+  if (!report.input_surfaces || options.detect_angle_features_in_tagged_surfaces || !has_input_curves) {
     const double cos_angle = std::cos(options.angle * M_PI / 180.0);
-    const std::vector<Vec3> normals = face_normals(mesh);
     for (auto e : mesh.edges())
       if (!e.deleted() && !mesh.is_boundary(e) && is_sharp(mesh, normals, e, cos_angle))
         feature[edges.of_mesh_edge[e.idx()]] = 1;
@@ -271,16 +296,26 @@ ClassifyReport classify(Model& model, const ClassifyOptions& options) {
     if (surfaces_of.size(e) > 1) feature[e] = 1;
 
   // Corners: input corners, feature degree other than 2, a change of the
-  // surfaces a curve separates or of the input curve id, a sharp turn, and
-  // points where sheets touch without a curve.
+  // surfaces a curve separates or of the input curve id, a sharp turn, cone
+  // tips off every curve, and points where sheets touch without a curve.
   const Rows incident = incident_edges(num_vertices, edges, feature);
   std::vector<char> corner(num_vertices, 0);
   for (auto v : mesh.vertices())
     if (!v.deleted() && model.is_corner(v)) corner[model.model_vertex(v)] = 1;
   const double cos_corner = std::cos(options.corner_angle * M_PI / 180.0);
+  const double cone_defect = options.cone_defect * M_PI / 180.0;
+  const double cone_height = options.cone_height_rel * bbox_diagonal(mesh);
   for (int v = 0; v < num_vertices; ++v) {
     const int degree = incident.size(v);
-    if (degree == 0) continue;
+    if (degree == 0) {
+      // Off every feature a model vertex has one copy (sheets meet only at features).
+      if (!corner[v] && copy[v].is_valid() && !model.has_copies(copy[v]) &&
+          is_cone_tip(mesh, normals, copy[v], cone_defect, cone_height)) {
+        corner[v] = 1;
+        ++report.cone_corners;
+      }
+      continue;
+    }
     if (degree != 2) {
       corner[v] = 1;
       continue;

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
 #include <map>
 #include <set>
@@ -53,6 +54,44 @@ MeshSoup fins(int n) {
   return soup;
 }
 
+// A closed cone: apex (0, 0, tan(slope)) over the unit disk z = 0, `rings`
+// rings of n_around vertices on the side and on the base, radii k / rings.
+MeshSoup cone(double slope_degrees, int rings, int n_around) {
+  MeshSoup soup;
+  const double height = std::tan(slope_degrees * M_PI / 180);
+  auto ring = [&](double r, double z) {
+    const int first = static_cast<int>(soup.points.size());
+    for (int i = 0; i < n_around; ++i) {
+      const double t = 2 * M_PI * i / n_around;
+      soup.points.push_back(Vec3(r * std::cos(t), r * std::sin(t), z));
+    }
+    return first;
+  };
+  // A disk-like patch from a centre vertex through its rings, facing up or down.
+  auto fill = [&](int centre, const std::vector<int>& rings_out, bool up) {
+    auto add = [&](int a, int b, int c) { up ? soup.add_face({a, b, c}) : soup.add_face({a, c, b}); };
+    for (int i = 0; i < n_around; ++i) {
+      const int j = (i + 1) % n_around;
+      add(centre, rings_out[0] + i, rings_out[0] + j);
+      for (std::size_t k = 0; k + 1 < rings_out.size(); ++k) {
+        const int a = rings_out[k] + i, b = rings_out[k + 1] + i, c = rings_out[k + 1] + j, d = rings_out[k] + j;
+        add(a, b, c);
+        add(a, c, d);
+      }
+    }
+  };
+  soup.points.push_back(Vec3(0, 0, height));
+  std::vector<int> side, base;
+  for (int k = 1; k <= rings; ++k) side.push_back(ring(double(k) / rings, height * (rings - k) / rings));
+  soup.points.push_back(Vec3(0, 0, 0));
+  const int base_centre = static_cast<int>(soup.points.size()) - 1;
+  for (int k = 1; k < rings; ++k) base.push_back(ring(double(k) / rings, 0));
+  base.push_back(side.back());  // the rim
+  fill(0, side, true);
+  fill(base_centre, base, false);
+  return soup;
+}
+
 }  // namespace
 
 TEST_CASE("untagged cube: surfaces from dihedral features", "[classify]") {
@@ -90,22 +129,43 @@ TEST_CASE("tagged cube: the tags give the same classification", "[classify]") {
   check_corners_consistent(model);
 }
 
-TEST_CASE("angle features inside a tagged surface only on request", "[classify]") {
+TEST_CASE("angle features inside a tagged surface: always without input curves, else on request", "[classify]") {
   MeshSoup soup = shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1), 2, true);
   for (int& s : soup.face_surface) s = 7;  // one tag for the whole box
+  // Tags without any curve (an OBJ material) say nothing about the creases.
   Model model = build(soup);
   ClassifyReport r = classify(model);
-  CHECK(r.surfaces == 1);
-  CHECK(r.curves == 0);
-  CHECK(r.corners == 0);
-  CHECK(model.surface(*model.mesh.faces().begin()) == 0);  // tag 7 renumbered to 0
-
-  ClassifyOptions options;
-  options.detect_angle_features_in_tagged_surfaces = true;
-  r = classify(model, options);
   CHECK(r.surfaces == 1);  // tags are kept: the crease curves lie inside surface 0
   CHECK(r.curves == 12);
   CHECK(r.corners == 8);
+  CHECK(model.surface(*model.mesh.faces().begin()) == 0);  // tag 7 renumbered to 0
+
+  // With an input curve (here one mesh edge of the box edge x = y = 0) the
+  // tags and curves are taken to be complete.
+  auto with_input_curve = [&] {
+    Model m = build(soup);
+    for (auto e : m.mesh.edges()) {
+      const Vec3 &a = m.mesh.point(e.v0()), &b = m.mesh.point(e.v1());
+      if (a[0] == 0 && a[1] == 0 && b[0] == 0 && b[1] == 0 && std::min(a[2], b[2]) == 0) m.mesh.property(m.e_curve, e) = 0;
+    }
+    return m;
+  };
+  model = with_input_curve();
+  r = classify(model);
+  CHECK(r.surfaces == 1);
+  CHECK(r.curves == 1);
+  CHECK(r.feature_edges == 1);
+  CHECK(r.corners == 2 + 7);  // the curve's ends, and the box corners off it: cone tips (defect 90 degrees)
+  CHECK(r.cone_corners == 7);
+
+  ClassifyOptions options;
+  options.detect_angle_features_in_tagged_surfaces = true;
+  model = with_input_curve();
+  r = classify(model, options);
+  CHECK(r.surfaces == 1);
+  CHECK(r.curves == 13);  // the input curve ends where its id changes, halfway along its box edge
+  CHECK(r.corners == 9);
+  CHECK(r.cone_corners == 0);
 
   // The curves just found would count as user curves now: start afresh.
   model = build(soup);
@@ -116,6 +176,76 @@ TEST_CASE("angle features inside a tagged surface only on request", "[classify]"
   CHECK_FALSE(r.input_surfaces);
   CHECK(r.surfaces == 1);
   CHECK(r.curves == 0);
+}
+
+TEST_CASE("one material over a step of sliver faces: both creases are curves", "[classify]") {
+  // Like bad_c3d_beetle.obj (one usemtl, no curves): a 0.003 wide, 0.065
+  // long strip of slivers standing at 90 degrees between two flat strips.
+  const std::vector<std::array<double, 2>> profile = {{-0.05, 0}, {0, 0}, {0, 0.003}, {0.05, 0.003}};  // (x, z)
+  const int n = 4;  // segments along y
+  MeshSoup soup;
+  for (const auto& xz : profile)
+    for (int j = 0; j <= n; ++j) soup.points.push_back(Vec3(xz[0], 0.065 * j / n, xz[1]));
+  for (int i = 0; i + 1 < static_cast<int>(profile.size()); ++i)
+    for (int j = 0; j < n; ++j) {
+      const int a = i * (n + 1) + j, b = a + n + 1;
+      soup.add_face({a, b, b + 1}, 0);
+      soup.add_face({a, b + 1, a + 1}, 0);
+    }
+  Model model = build(soup);
+  const ClassifyReport r = classify(model);
+  CHECK(r.input_surfaces);
+  CHECK(r.surfaces == 1);
+  CHECK(r.feature_edges == 2 * n + 2 * 3 + 2 * n);  // two creases, the boundary
+  CHECK(r.corners == 8);                           // crease ends and the 4 turns of the boundary
+  CHECK(r.curves == 10);
+  std::map<int, Vec3> position;  // per model vertex
+  for (auto v : model.mesh.vertices()) position[model.model_vertex(v)] = model.mesh.point(v);
+  int crease_curves = 0;  // curves at x = 0 from y = 0 to y = 0.065
+  for (const Curve& c : model.curves) {
+    bool on_crease = c.num_edges() == n;
+    for (int m : c.vertices) on_crease = on_crease && position[m][0] == 0;
+    crease_curves += on_crease && position[c.vertices.front()][1] != position[c.vertices.back()][1];
+  }
+  CHECK(crease_curves == 2);
+  check_corners_consistent(model);
+}
+
+TEST_CASE("a cone tip off every curve is a corner", "[classify]") {
+  auto apex_is_the_corner = [](const Model& model) {
+    for (auto v : model.mesh.vertices())
+      if (model.is_corner(v)) return model.mesh.point(v)[0] == 0 && model.mesh.point(v)[1] == 0 && model.mesh.point(v)[2] > 0;
+    return false;
+  };
+  SECTION("slope 20 degrees (angle defect 22): the apex") {
+    Model model = build(cone(20, 4, 16));
+    const ClassifyReport r = classify(model);
+    CHECK(r.surfaces == 2);  // side and base, split by the rim
+    CHECK(r.curves == 1);
+    CHECK(r.loops == 1);
+    CHECK(r.corners == 1);
+    CHECK(r.cone_corners == 1);
+    CHECK(apex_is_the_corner(model));
+    check_corners_consistent(model);
+  }
+  SECTION("slope 8 degrees (angle defect 3.5, below cone_defect): none") {
+    Model model = build(cone(8, 4, 16));
+    const ClassifyReport r = classify(model);
+    CHECK(r.curves == 1);
+    CHECK(r.corners == 0);
+  }
+  SECTION("apex 0.3% of the diagonal above its link: none, unless cone_height_rel is below that") {
+    Model model = build(cone(20, 40, 16));  // the first ring at radius 0.025: 0.0091 below the apex
+    ClassifyReport r = classify(model);
+    CHECK(r.corners == 0);
+    model = build(cone(20, 40, 16));
+    ClassifyOptions options;
+    options.cone_height_rel = 0.002;
+    r = classify(model, options);
+    CHECK(r.corners == 1);
+    CHECK(r.cone_corners == 1);
+    CHECK(apex_is_the_corner(model));
+  }
 }
 
 TEST_CASE("two cubes sharing a face: non-manifold curves on three sheets", "[classify]") {
@@ -208,8 +338,10 @@ TEST_CASE("smooth closed shapes have no curves", "[classify]") {
   }
 }
 
+// The spheres below have 8 cells per cube side: sphere(1, 4) is so coarse
+// (192 triangles) that its vertices are cone tips at the default options.
 TEST_CASE("a user curve loop splits a sphere without corners", "[classify]") {
-  Model model = build(shapes::sphere(1.0, 4));
+  Model model = build(shapes::sphere(1.0, 8));
   for (auto e : model.mesh.edges())
     if (model.mesh.point(e.v0())[2] == 0 && model.mesh.point(e.v1())[2] == 0)
       model.mesh.property(model.e_curve, e) = 0;
@@ -220,11 +352,11 @@ TEST_CASE("a user curve loop splits a sphere without corners", "[classify]") {
   CHECK(r.corners == 0);
   REQUIRE(model.curves.size() == 1);
   CHECK(model.curves[0].closed());
-  CHECK(model.curves[0].num_edges() == 16);
+  CHECK(model.curves[0].num_edges() == 32);
 }
 
 TEST_CASE("user curves end where their input id changes; input corners stay", "[classify]") {
-  Model model = build(shapes::sphere(1.0, 4));
+  Model model = build(shapes::sphere(1.0, 8));
   // The equator as two user curves: id 1 where both ends have y >= 0, id 0 elsewhere.
   for (auto e : model.mesh.edges()) {
     const Vec3 &a = model.mesh.point(e.v0()), &b = model.mesh.point(e.v1());
@@ -240,8 +372,8 @@ TEST_CASE("user curves end where their input id changes; input corners stay", "[
   CHECK(r.corners == 3);
   const std::vector<int> counts = curve_edge_counts(model);
   REQUIRE(counts.size() == 2);
-  CHECK(counts[0] == 8);  // the equator's 16 edges split at its two y = 0 vertices
-  CHECK(counts[1] == 8);
+  CHECK(counts[0] == 16);  // the equator's 32 edges split at its two y = 0 vertices
+  CHECK(counts[1] == 16);
 }
 
 TEST_CASE("flat patches: corners where the boundary turns", "[classify]") {
