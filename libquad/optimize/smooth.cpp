@@ -84,7 +84,7 @@ class Smoother {
   void laplacian_pass();
   void merge_doublets();
   void fix_flat_quads(bool invalid_only);
-  void untangle();
+  void untangle(bool valid_only = false);
   void rotate_edges();
   void split_low_quads();
   void jump_out_of_tangles();
@@ -534,7 +534,7 @@ bool Smoother::optimize_vertex(VertexHandle v) {
   return moved;
 }
 
-void Smoother::untangle() {
+void Smoother::untangle(bool valid_only) {
   update_reference_normals();
   for (int round = 0; round < options_.untangle_rounds; ++round) {
     std::vector<VertexHandle> vertices;
@@ -545,7 +545,13 @@ void Smoother::untangle() {
           if (seen.insert(quads_.model_vertex(v)).second) vertices.push_back(v);
     if (vertices.empty()) return;
     int moves = 0;
-    for (VertexHandle v : vertices) moves += optimize_vertex(v);
+    for (VertexHandle v : vertices) {
+      if (valid_only) {
+        const Tangle around = tangle(faces_around(v));
+        if (around.inverted + around.folded > 0) continue;
+      }
+      moves += optimize_vertex(v);
+    }
     report_.vertices_untangled += moves;
     if (moves == 0) return;
   }
@@ -1122,6 +1128,9 @@ void Smoother::fix_flat_quads(bool invalid_only) {
   update_reference_normals();
   const double cos_flat = std::cos(options_.flat_angle * M_PI / 180);
   // out = v->b in Q and in = a->v must both bound v's fan for Q to be alone in it.
+  // The split does not move v, so corners take it too; but the first pass
+  // leaves a quad reflex at a corner (inverted) to the edge rotations, which
+  // fix it without new vertices.
   auto is_flat = [&](HalfedgeHandle out) {
     if (!out.is_valid() || mesh_.is_boundary(out) || !splits_fan(out)) return false;
     const HalfedgeHandle in = mesh_.prev_halfedge_handle(out);
@@ -1131,12 +1140,13 @@ void Smoother::fix_flat_quads(bool invalid_only) {
     const Vec3 to_a = mesh_.point(mesh_.from_vertex_handle(in)) - p;
     const double lengths = to_a.norm() * to_b.norm();
     const bool reflex = OpenMesh::dot(OpenMesh::cross(to_b, to_a), reference_[mesh_.face_handle(out).idx()]) < 0;
-    return lengths > 0 && (reflex || OpenMesh::dot(to_a, to_b) / lengths <= cos_flat);
+    const bool corner = quads_.is_corner(mesh_.from_vertex_handle(out));
+    return lengths > 0 && ((reflex && (invalid_only || !corner)) || OpenMesh::dot(to_a, to_b) / lengths <= cos_flat);
   };
   const std::size_t n = mesh_.n_vertices();
   for (std::size_t i = 0; i < n; ++i) {
     const VertexHandle v(static_cast<int>(i));
-    if (mesh_.status(v).deleted() || quads_.is_corner(v)) continue;
+    if (mesh_.status(v).deleted()) continue;
     // Candidates by their far vertex b: a failed attempt rebuilds Q, which
     // renews v's halfedges.
     std::vector<VertexHandle> candidates;
@@ -1191,6 +1201,7 @@ void smooth_quads(QuadModel& quads, const Model& t0, const SmoothOptions& option
     smoother.jump_out_of_tangles();
     smoother.collapse_low_quads(true);
     smoother.fix_flat_quads(true);
+    smoother.untangle(true);
   }
   smoother.update_reference_normals();
   r.sj_min_after = smoother.global_min_sj();

@@ -248,6 +248,44 @@ TEST_CASE("a flat quad at a boundary vertex is split so the vertex gets two quad
   CHECK(curve_edges == 4 + 1 + 2 + 1);
 }
 
+TEST_CASE("a flat quad at a corner is split so the corner gets two quads", "[smooth]") {
+  // The layout of the test above, but v = (0, 0) is a corner between two
+  // bottom curves (x < 0: curve 4, x > 0: curve 0): the split does not move
+  // v, so corners take it too (the inner-quad split would make five quads
+  // of the flat one instead).
+  MeshSoup soup;
+  soup.points = {Vec3(-2, 0, 0), Vec3(-1, 0, 0), Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0),
+                 Vec3(-2, 1, 0), Vec3(0, 1, 0),  Vec3(2, 1, 0)};
+  soup.add_face({0, 1, 6, 5});
+  soup.add_face({1, 2, 3, 6});
+  soup.add_face({3, 4, 7, 6});
+  QuadModel quads = build_model<PolyMesh>(soup);
+  const auto sides = rectangle_sides(2, 0, 1);
+  auto curve_of = [&](const Vec3& m) { return sides(m) == 0 && m[0] < 0 ? 4 : sides(m); };
+  std::vector<Vec3> corners = rectangle_corners(-2, 2, 0, 1);
+  corners.push_back(Vec3(0, 0, 0));
+  mark(quads, curve_of, corners);
+  Model t0 = rectangle_t0(-2, 2, 0, 1, 4);
+  mark(t0, curve_of, corners);
+  int marked = 0;
+  for (auto w : quads.mesh.vertices()) marked += quads.is_corner(w) && quads.mesh.point(w) == Vec3(0, 0, 0);
+  REQUIRE(marked == 1);
+  REQUIRE(std::abs(min_sj(quads)) < 1e-12);
+
+  SmoothReport report;
+  smooth_quads(quads, t0, {}, &report);
+
+  CHECK(report.flat_boundary_fixed == 1);
+  CHECK(report.inner_splits == 0);
+  CHECK(quads.mesh.n_faces() == 5);
+  CHECK(quads.mesh.n_vertices() == 10);
+  CHECK(all_quad(quads));
+  CHECK(min_sj(quads) > 0.2);
+  CHECK(report.inverted_after == 0);
+  for (auto w : quads.mesh.vertices())
+    if (quads.mesh.point(w) == Vec3(0, 0, 0)) CHECK(quads.mesh.valence(w) == 3);
+}
+
 TEST_CASE("smoothing refuses a polygon that is not a quad", "[smooth]") {
   MeshSoup soup;
   soup.points = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0.5, 1.5, 0), Vec3(0, 1, 0)};
