@@ -137,9 +137,10 @@ WalkResult walk(const Model& model, FaceHandle f, const Vec3& p, const Vec3& d, 
     if (!(tri.area2 > 0) || !(l > 1e-9)) return result;
     u /= l;
     // A section along the crossed edge itself (a walk along a mesh edge)
-    // keeps going the way it went.
-    double side = OpenMesh::dot(u, inward);
-    if (!(std::fabs(side) > 1e-9 * inward.norm())) side = OpenMesh::dot(u, previous);
+    // keeps going the way it went. Both are cosines: no length scale.
+    const double inward_length = inward.norm();
+    double side = inward_length > 0 ? OpenMesh::dot(u, inward) / inward_length : 0;
+    if (!(std::fabs(side) > 1e-9)) side = OpenMesh::dot(u, previous);
     if (!(std::fabs(side) > 1e-9)) return result;
     if (side < 0) u = -u;
     const auto h = face_halfedges(mesh, f);

@@ -275,3 +275,29 @@ TEST_CASE("cross_at takes barycentric coordinates in circulator order", "[points
   }
   CHECK(worst < 0.05);
 }
+
+TEST_CASE("points do not depend on the scale of the model", "[points]") {
+  // At 1e-9 the torus's edges are shorter than any absolute tolerance: a walk
+  // test written as a length once refused every walk across an edge there
+  // (the stress suite's bunny at 1e-6 lost a third of its points).
+  const auto points_at = [](double scale) {
+    MeshSoup soup = shapes::torus(2, 0.7, 32, 12);
+    for (Vec3& p : soup.points) p *= scale;
+    const Model model = classified(soup);
+    const CrossField cross = compute_cross_field(model);
+    SizeOptions options;
+    options.size = 0.2 * scale;
+    const SizeField size = compute_size_field(model, options);
+    PointReport report;
+    const PointSet set = generate_points(model, cross, size, {}, &report);
+    CHECK(report.rejected_walk == 0);
+    return report;
+  };
+  const PointReport unit = points_at(1);
+  for (double scale : {1e-9, 1e6}) {
+    INFO("scale " << scale);
+    const PointReport scaled = points_at(scale);
+    CHECK(scaled.surface_points == unit.surface_points);
+    CHECK(scaled.candidates == unit.candidates);
+  }
+}
