@@ -87,7 +87,7 @@ class Smoother {
   void untangle(bool valid_only = false);
   void rotate_edges();
   void split_low_quads();
-  void jump_out_of_tangles();
+  void jump_out_of_tangles(bool low = false);
   void collapse_low_quads(bool last);
 
   // Positions and projection hints, to revert a whole pass.
@@ -803,7 +803,10 @@ void Smoother::split_low_quads() {
 // Moves `movers` to the centres of their neighbours (in turn), optimises
 // them from there, and keeps the result when the quads around them end with
 // fewer inverted, then folded, quads and no lower minimum sj; otherwise puts
-// them back. Returns whether it kept the move.
+// them back. Returns whether it kept the move. When those quads are all
+// valid (a quad that an earlier jump untangled, or a low one), they must stay
+// valid and their minimum sj must rise: it is then the same against T0 and
+// against the quads' own normals.
 bool Smoother::try_jump(const std::vector<VertexHandle>& movers) {
   std::set<FaceHandle> region;
   for (VertexHandle v : movers)
@@ -823,7 +826,8 @@ bool Smoother::try_jump(const std::vector<VertexHandle>& movers) {
   const Tangle after = tangle(faces);
   const bool untangles = after.inverted < before.inverted ||
                          (after.inverted == before.inverted && after.folded < before.folded);
-  if (untangles && after.min_sj >= before.min_sj) return true;
+  const bool valid = before.inverted + before.folded == 0;
+  if (valid ? after.better_than(before) : untangles && after.min_sj >= before.min_sj) return true;
   for (std::size_t i = 0; i < movers.size(); ++i) {
     quads_.set_point(movers[i], old_points[i]);
     hint(movers[i]) = old_hints[i];
@@ -837,19 +841,36 @@ bool Smoother::try_jump(const std::vector<VertexHandle>& movers) {
 // compass search may not reach, since every small step from a tangle can keep
 // a quad inverted, and a quad collapsed onto a line stays flat whichever
 // single corner moves (the other three stay collinear). A jump never lowers
-// the minimum sj around it, so the global minimum never drops.
-void Smoother::jump_out_of_tangles() {
+// the minimum sj around it, so the global minimum never drops. With `low`,
+// the same for the valid quads below the floor, among valid quads: a thin
+// quad whose worst angles two corners share (a needle along a curve) stays
+// as it is under any single step of one of them.
+void Smoother::jump_out_of_tangles(bool low) {
   update_reference_normals();
+  auto candidate = [&](FaceHandle f) {
+    const double sj = face_sj(f);
+    return low ? sj > kFlatSj && sj < options_.sj_floor : sj <= 0;
+  };
   for (int round = 0; round < options_.untangle_rounds; ++round) {
-    std::vector<FaceHandle> tangled;
+    std::vector<FaceHandle> candidates;
     for (auto f : mesh_.faces())
-      if (face_sj(f) <= 0) tangled.push_back(f);
+      if (candidate(f)) candidates.push_back(f);
     int jumps = 0;
-    for (FaceHandle f : tangled) {
-      if (mesh_.status(f).deleted() || face_sj(f) > 0) continue;
+    for (FaceHandle f : candidates) {
+      if (mesh_.status(f).deleted() || !candidate(f)) continue;
       std::vector<VertexHandle> movers;
       for (auto v : mesh_.fv_range(f))
         if (mobility(v).freedom != Freedom::Fixed) movers.push_back(v);
+      // Low quads among tangles are left alone: there a jump that raises the
+      // minimum around one corner took the place of moves that raised it
+      // more (cow: 0.033 -> 0.0038).
+      if (low) {
+        std::set<FaceHandle> region;
+        for (VertexHandle v : movers)
+          for (FaceHandle g : faces_around(v)) region.insert(g);
+        const Tangle around = tangle(std::vector<FaceHandle>(region.begin(), region.end()));
+        if (around.inverted + around.folded > 0) continue;
+      }
       if (movers.size() > 1 && try_jump(movers)) {
         ++jumps;
         continue;
@@ -1202,6 +1223,7 @@ void smooth_quads(QuadModel& quads, const Model& t0, const SmoothOptions& option
     smoother.collapse_low_quads(true);
     smoother.fix_flat_quads(true);
     smoother.untangle(true);
+    smoother.jump_out_of_tangles(true);
   }
   smoother.update_reference_normals();
   r.sj_min_after = smoother.global_min_sj();
