@@ -280,7 +280,8 @@ ClassifyReport classify(Model& model, const ClassifyOptions& options) {
       options.use_input_surfaces && input_surfaces(model, face_surface, names, num_surfaces);
   // Tags with curves (CAD) give the creases; tags without any say nothing about them.
   const std::vector<Vec3> normals = face_normals(mesh);
-  if (!report.input_surfaces || options.detect_angle_features_in_tagged_surfaces || !has_input_curves) {
+  const bool detect = !report.input_surfaces || options.detect_angle_features_in_tagged_surfaces || !has_input_curves;
+  if (detect) {
     const double cos_angle = std::cos(options.angle * M_PI / 180.0);
     for (auto e : mesh.edges())
       if (!e.deleted() && !mesh.is_boundary(e) && is_sharp(mesh, normals, e, cos_angle))
@@ -289,6 +290,21 @@ ClassifyReport classify(Model& model, const ClassifyOptions& options) {
   if (!report.input_surfaces) {
     num_surfaces = flood_fill_surfaces(model, edges, feature, face_surface);
     names.clear();
+  } else if (detect) {
+    // Creases split the tags as they split untagged meshes: a surface is a
+    // region of one tag bounded by features, named after its tag.
+    const Rows tags_of = edge_surfaces(model, edges, face_surface);
+    for (int e = 0; e < edges.size(); ++e)
+      if (tags_of.size(e) > 1) feature[e] = 1;
+    const std::vector<int> tag = face_surface;
+    std::fill(face_surface.begin(), face_surface.end(), kNone);
+    num_surfaces = flood_fill_surfaces(model, edges, feature, face_surface);
+    if (!names.empty()) {
+      std::vector<std::string> region_names(num_surfaces);
+      for (auto f : mesh.faces())
+        if (!f.deleted()) region_names[face_surface[f.idx()]] = names[tag[f.idx()]];
+      names = std::move(region_names);
+    }
   }
   // Surface boundaries; after a flood fill only seams can separate surfaces, and they already are features.
   const Rows surfaces_of = edge_surfaces(model, edges, face_surface);

@@ -132,13 +132,14 @@ TEST_CASE("tagged cube: the tags give the same classification", "[classify]") {
 TEST_CASE("angle features inside a tagged surface: always without input curves, else on request", "[classify]") {
   MeshSoup soup = shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1), 2, true);
   for (int& s : soup.face_surface) s = 7;  // one tag for the whole box
-  // Tags without any curve (an OBJ material) say nothing about the creases.
+  // Tags without any curve (an OBJ material) say nothing about the creases:
+  // found inside the tag, they split it as they split an untagged box.
   Model model = build(soup);
   ClassifyReport r = classify(model);
-  CHECK(r.surfaces == 1);  // tags are kept: the crease curves lie inside surface 0
+  CHECK(r.input_surfaces);
+  CHECK(r.surfaces == 6);
   CHECK(r.curves == 12);
   CHECK(r.corners == 8);
-  CHECK(model.surface(*model.mesh.faces().begin()) == 0);  // tag 7 renumbered to 0
 
   // With an input curve (here one mesh edge of the box edge x = y = 0) the
   // tags and curves are taken to be complete.
@@ -153,6 +154,7 @@ TEST_CASE("angle features inside a tagged surface: always without input curves, 
   model = with_input_curve();
   r = classify(model);
   CHECK(r.surfaces == 1);
+  CHECK(model.surface(*model.mesh.faces().begin()) == 0);  // tag 7 renumbered to 0
   CHECK(r.curves == 1);
   CHECK(r.feature_edges == 1);
   CHECK(r.corners == 2 + 7);  // the curve's ends, and the box corners off it: cone tips (defect 90 degrees)
@@ -162,7 +164,7 @@ TEST_CASE("angle features inside a tagged surface: always without input curves, 
   options.detect_angle_features_in_tagged_surfaces = true;
   model = with_input_curve();
   r = classify(model, options);
-  CHECK(r.surfaces == 1);
+  CHECK(r.surfaces == 6);
   CHECK(r.curves == 13);  // the input curve ends where its id changes, halfway along its box edge
   CHECK(r.corners == 9);
   CHECK(r.cone_corners == 0);
@@ -192,10 +194,12 @@ TEST_CASE("one material over a step of sliver faces: both creases are curves", "
       soup.add_face({a, b, b + 1}, 0);
       soup.add_face({a, b + 1, a + 1}, 0);
     }
+  soup.surface_names = {"None"};
   Model model = build(soup);
   const ClassifyReport r = classify(model);
   CHECK(r.input_surfaces);
-  CHECK(r.surfaces == 1);
+  CHECK(r.surfaces == 3);  // the flat strips and the step between the creases, named after their tag
+  CHECK(model.surface_names == std::vector<std::string>(3, "None"));
   CHECK(r.feature_edges == 2 * n + 2 * 3 + 2 * n);  // two creases, the boundary
   CHECK(r.corners == 8);                           // crease ends and the 4 turns of the boundary
   CHECK(r.curves == 10);
