@@ -14,6 +14,7 @@ struct ClassifyOptions {
   // lines), and a fillet or a coarsely meshed cylinder would otherwise get
   // spurious curves. Tags without any input curve (OBJ groups, materials) say
   // where surfaces are, not where creases are: they always get dihedral features.
+  // Creases found inside a tag split it into regions, as in an untagged mesh.
   bool detect_angle_features_in_tagged_surfaces = false;
   // A vertex off every curve is a corner when it is the tip of a cone: its
   // angle defect (360 degrees minus the angles of its faces) exceeds
