@@ -83,7 +83,7 @@ class Smoother {
 
   void laplacian_pass();
   void merge_doublets();
-  void fix_flat_quads(bool invalid_only);
+  void fix_flat_quads(bool last);
   void untangle(bool valid_only = false);
   void rotate_edges();
   void split_low_quads();
@@ -331,7 +331,7 @@ class Smoother {
     return mesh_.is_boundary(mesh_.edge_handle(h)) || quads_.is_curve(mesh_.edge_handle(h));
   }
   bool hexagon_of(HalfedgeHandle shared, std::array<VertexHandle, 6>& ring) const;
-  bool try_hexagon_fix(VertexHandle v, HalfedgeHandle shared, bool invalid_only);
+  bool try_hexagon_fix(VertexHandle v, HalfedgeHandle shared, bool last);
   bool try_inner_quad_split(FaceHandle f);
   bool try_rotate_edge(HalfedgeHandle shared);
   bool try_diagonal_collapse(FaceHandle f, VertexHandle gone, bool with_ring);
@@ -667,7 +667,7 @@ bool Smoother::hexagon_of(HalfedgeHandle shared, std::array<VertexHandle, 6>& ri
 //   (H1, H2, P, R), (H2, H3, H4, P), (P, H4, H5, R), (H0, H1, R, H5),
 // which gives v a second quad: the irregular vertex moves inside, to P and R
 // (valence 3). Undone unless the minimum sj of the region increases.
-bool Smoother::try_hexagon_fix(VertexHandle v, HalfedgeHandle shared, bool invalid_only) {
+bool Smoother::try_hexagon_fix(VertexHandle v, HalfedgeHandle shared, bool last) {
   // ring: (a, v, b, c, d, x) when shared = c->a, (c, a, v, b, y, e) when shared = b->c.
   std::array<VertexHandle, 6> ring;
   if (!hexagon_of(shared, ring)) return false;
@@ -679,7 +679,7 @@ bool Smoother::try_hexagon_fix(VertexHandle v, HalfedgeHandle shared, bool inval
   for (int i = 0; i < 6; ++i) H[i] = ring[(i + offset) % 6];
 
   const double before = std::min(face_sj(q), face_sj(n));
-  if (invalid_only && face_sj(q) > kFlatSj) return false;
+  if (last && face_sj(q) >= options_.sj_floor) return false;
   const double old_offset = std::max(offsets_[q.idx()], offsets_[n.idx()]);
   const int surface = quads_.surface(q);
   const Vec3 p_point = (mesh_.point(H[1]) + mesh_.point(H[2]) + mesh_.point(H[4]) + mesh_.point(H[5])) / 4;
@@ -713,17 +713,18 @@ bool Smoother::try_hexagon_fix(VertexHandle v, HalfedgeHandle shared, bool inval
   }
   // Kept when sj improves and the new quads stay as close to T0 as the old
   // ones (on a long thin pair, P and R can land far away on the surface), or,
-  // in the last pass over quads still flat or inverted, within the allowance
-  // (on a curved pair any split moves centroids a little; an invalid quad is worse).
+  // in the last pass over quads still below the floor, within the allowance
+  // (on a curved pair any split moves centroids a little; a quad that stays
+  // flat or thin is worse).
   double new_offset = 0;
   for (FaceHandle f : added) {
     set_reference_normal(f);
     new_offset = std::max(new_offset, offsets_[f.idx()]);
   }
-  const double allowed = invalid_only ? std::max(old_offset, offset_allowance_) : old_offset;
+  const double allowed = last ? std::max(old_offset, offset_allowance_) : old_offset;
   // The last pass also wants the new quads valid against their own normals
   // (a quad folded over T0 can be valid in its own plane, and the split not).
-  const Tangle after = invalid_only ? tangle(added) : Tangle{};
+  const Tangle after = last ? tangle(added) : Tangle{};
   if (local_min_sj(added) > before && new_offset <= allowed + 1e-12 && after.inverted == 0 && after.folded == 0)
     return true;
   // Not better than the flat quad: put Q and N back.
@@ -1144,8 +1145,8 @@ void Smoother::rotate_edges() {
   }
 }
 
-// With invalid_only, only lone quads still flat or inverted, with the offset allowance.
-void Smoother::fix_flat_quads(bool invalid_only) {
+// With last, only lone quads still below the floor, with the offset allowance.
+void Smoother::fix_flat_quads(bool last) {
   update_reference_normals();
   const double cos_flat = std::cos(options_.flat_angle * M_PI / 180);
   // out = v->b in Q and in = a->v must both bound v's fan for Q to be alone in it.
@@ -1162,7 +1163,7 @@ void Smoother::fix_flat_quads(bool invalid_only) {
     const double lengths = to_a.norm() * to_b.norm();
     const bool reflex = OpenMesh::dot(OpenMesh::cross(to_b, to_a), reference_[mesh_.face_handle(out).idx()]) < 0;
     const bool corner = quads_.is_corner(mesh_.from_vertex_handle(out));
-    return lengths > 0 && ((reflex && (invalid_only || !corner)) || OpenMesh::dot(to_a, to_b) / lengths <= cos_flat);
+    return lengths > 0 && ((reflex && (last || !corner)) || OpenMesh::dot(to_a, to_b) / lengths <= cos_flat);
   };
   const std::size_t n = mesh_.n_vertices();
   for (std::size_t i = 0; i < n; ++i) {
@@ -1178,12 +1179,12 @@ void Smoother::fix_flat_quads(bool invalid_only) {
       if (!is_flat(out)) continue;
       // The neighbour across c->a (before a->v) or across b->c (after v->b).
       const HalfedgeHandle c_to_a = mesh_.prev_halfedge_handle(mesh_.prev_halfedge_handle(out));
-      if (try_hexagon_fix(v, c_to_a, invalid_only)) {
+      if (try_hexagon_fix(v, c_to_a, last)) {
         ++report_.flat_boundary_fixed;
         continue;
       }
       const HalfedgeHandle b_to_c = mesh_.next_halfedge_handle(mesh_.find_halfedge(v, b));
-      if (try_hexagon_fix(v, b_to_c, invalid_only)) ++report_.flat_boundary_fixed;
+      if (try_hexagon_fix(v, b_to_c, last)) ++report_.flat_boundary_fixed;
     }
   }
 }
