@@ -12,10 +12,10 @@ struct SmoothOptions {
   bool cleanup = true;        // merge doublets, fix flat boundary quads, untangle sj <= 0
   double sj_floor = 0.2;      // a move may lower its local minimum sj, but not below this
   double flat_angle = 150.0;  // degrees: a lone quad at a curve vertex this open is flat
-  double fix_offset_rel = 5e-4;  // the last flat boundary fix (lone quads below sj_floor) may
+  double fix_offset_rel = 1e-3;  // the last flat boundary fix (lone quads below sj_floor) may
                                  // leave its quads' centroids this far from T0 (times T0's
                                  // bounding-box diagonal) even when the old ones were closer:
-                                 // a quarter of the 0.2% distance bar
+                                 // half of the 0.2% distance bar, as max_offset_rel
   double max_offset_rel = 1e-3;  // a move may leave a quad's centroid this far from T0 (times
                                  // T0's bounding-box diagonal), or as far as it was: half of
                                  // the 0.2% distance bar
