@@ -13,71 +13,14 @@
 
 #include "core/shapes.hpp"
 #include "pipeline/pipeline.hpp"
+#include "e2e_checks.hpp"
 #include "test_support.hpp"
 
 using namespace lq;
 using namespace lq::testing;
+using namespace lq::e2e;
 
 namespace {
-
-struct Meshed {
-  Model input;
-  QuadModel quads;
-  Stats stats;
-};
-
-Meshed mesh_file(const std::string& path, double size_rel, Method method = Method::frontal) {
-  Meshed m;
-  m.input = read_model<TriMesh>(path);
-  PipelineOptions options;
-  options.method = method;
-  options.size.size_rel = size_rel;
-  m.quads = run_pipeline(m.input, options, m.stats);
-  classify_stage(m.input, options.classify);
-  return m;
-}
-
-// The quality bars every model is held to (DESIGN.md, "Quality bars").
-void check_bars(const Meshed& m, const std::string& name) {
-  INFO(name);
-  const QualityReport q = measure_quality(m.quads, m.input);
-  CHECK(q.all_quad());
-  CHECK(q.non_quads == 0);
-  CHECK(q.inverted == 0);
-  CHECK(q.sj_min > 0);
-  CHECK(q.hausdorff_rel < 0.005);
-
-  // Topology of every surface: Euler characteristic and boundary loops.
-  const auto before = surface_topology(m.input);
-  const auto after = surface_topology(m.quads);
-  REQUIRE(before.size() == after.size());
-  for (std::size_t i = 0; i < before.size(); ++i) {
-    INFO("surface " << before[i].surface);
-    CHECK(after[i].surface == before[i].surface);
-    CHECK(after[i].euler() == before[i].euler());
-    CHECK(after[i].boundary_loops == before[i].boundary_loops);
-  }
-
-  // Every curve kept, with its corners, and as many sheets along it as before.
-  REQUIRE(m.quads.curves.size() == m.input.curves.size());
-  std::map<int, Vec3> corners_before, corners_after;
-  for (auto v : m.input.mesh.vertices())
-    if (m.input.is_corner(v)) corners_before[m.input.corner(v)] = m.input.mesh.point(v);
-  for (auto v : m.quads.mesh.vertices())
-    if (m.quads.is_corner(v)) corners_after[m.quads.corner(v)] = m.quads.mesh.point(v);
-  CHECK(corners_after.size() == corners_before.size());
-  for (const auto& [id, p] : corners_before) {
-    REQUIRE(corners_after.count(id));
-    CHECK((corners_after[id] - p).norm() == 0);
-  }
-  const auto sheets_before = sheets_per_curve(m.input);
-  const auto sheets_after = sheets_per_curve(m.quads);
-  for (const auto& [curve, counts] : sheets_before) {
-    INFO("curve " << curve);
-    REQUIRE(sheets_after.count(curve));
-    CHECK(sheets_after.at(curve) == counts);
-  }
-}
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
