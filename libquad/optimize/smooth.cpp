@@ -852,6 +852,10 @@ void Smoother::jump_out_of_tangles(bool low) {
     const double sj = face_sj(f);
     return low ? sj > kFlatSj && sj < options_.sj_floor : sj <= 0;
   };
+  // Per face (jumps change no topology): the tick after its low jumps last
+  // all failed; they are tried again only when a vertex of the quads around
+  // its corners changed since, as they would fail the same way.
+  std::vector<long> failed(low ? mesh_.n_faces() : 0, 0);
   for (int round = 0; round < options_.untangle_rounds; ++round) {
     std::vector<FaceHandle> candidates;
     for (auto f : mesh_.faces())
@@ -869,6 +873,11 @@ void Smoother::jump_out_of_tangles(bool low) {
         std::set<FaceHandle> region;
         for (VertexHandle v : movers)
           for (FaceHandle g : faces_around(v)) region.insert(g);
+        const long since = failed[f.idx()];
+        bool changed_since = since == 0;
+        for (FaceHandle g : region)
+          for (auto w : mesh_.fv_range(g)) changed_since = changed_since || changed(w) > since;
+        if (!changed_since) continue;
         const Tangle around = tangle(std::vector<FaceHandle>(region.begin(), region.end()));
         if (around.inverted + around.folded > 0) continue;
       }
@@ -876,7 +885,9 @@ void Smoother::jump_out_of_tangles(bool low) {
         ++jumps;
         continue;
       }
+      const int kept = jumps;
       for (VertexHandle v : movers) jumps += try_jump({v});
+      if (low && jumps == kept) failed[f.idx()] = tick_;
     }
     report_.vertices_untangled += jumps;
     if (jumps == 0) return;
