@@ -290,9 +290,40 @@ field_multigrid::Matrix assemble_rows(const TriMesh& mesh, const std::vector<int
 
 using DirectSolver = Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<Complex>, Eigen::Lower>;
 
-// The Dirichlet solution by the direct solver and, on components without a
-// curve, the smallest eigenvector of A z = lambda M z by inverse power
-// iterations from a random start, normalised per component in the M norm.
+// On components without a curve, the smallest eigenvector of A z = lambda M z
+// by inverse power iterations x <- A^{-1} M x from a random start, normalised
+// per component in the M norm, written into z there. solve(b, x) replaces x,
+// the last iterate on entry, by A^{-1} b and returns false when it failed.
+template <class Solve>
+bool inverse_iterations(const System& system, const CrossFieldOptions& options, Solve&& solve, Eigen::VectorXcd& z) {
+  const int n = static_cast<int>(z.size());
+  std::mt19937 random(options.seed);
+  std::uniform_real_distribution<double> uniform(-1, 1);
+  Eigen::VectorXcd x = Eigen::VectorXcd::Zero(n), b(n);
+  for (int u = 0; u < n; ++u)
+    if (system.free_component[u]) {
+      // Drawn in sequence: the order of a call's arguments is the compiler's.
+      const double imaginary = uniform(random), real = uniform(random);
+      x[u] = Complex(real, imaginary);
+    }
+  std::vector<double> norm2(n);
+  for (int iteration = 0; iteration < options.power_iterations; ++iteration) {
+    for (int u = 0; u < n; ++u) b[u] = x[u] * system.mass[u];
+    if (!solve(b, x)) return false;
+    std::fill(norm2.begin(), norm2.end(), 0.0);
+    for (int u = 0; u < n; ++u) norm2[system.component[u]] += system.mass[u] * std::norm(x[u]);
+    for (int u = 0; u < n; ++u) {
+      const double s = norm2[system.component[u]];
+      if (s > 0) x[u] /= std::sqrt(s);
+    }
+  }
+  for (int u = 0; u < n; ++u)
+    if (system.free_component[u]) z[u] = x[u];
+  return true;
+}
+
+// The Dirichlet solution by the direct solver, and the eigenvectors of the
+// components without a curve with the same factorization.
 Eigen::VectorXcd direct_solution(const System& system, const CrossFieldOptions& options) {
   // CHOLMOD's simplicial LDL^T with its AMD ordering: on these meshes its
   // ordering is several times faster than Eigen's and its factorization
@@ -303,31 +334,33 @@ Eigen::VectorXcd direct_solution(const System& system, const CrossFieldOptions& 
   solver.compute(Eigen::SparseMatrix<Complex>(system.a));
   if (solver.info() != Eigen::Success) throw MeshingError("cross-field: the factorization failed");
   Eigen::VectorXcd z = solver.solve(system.rhs);
-  if (!system.any_free) return z;
-  const int n = static_cast<int>(z.size());
-  std::mt19937 random(options.seed);
-  std::uniform_real_distribution<double> uniform(-1, 1);
-  Eigen::VectorXcd x = Eigen::VectorXcd::Zero(n);
-  for (int u = 0; u < n; ++u)
-    if (system.free_component[u]) {
-      // Drawn in sequence: the order of a call's arguments is the compiler's.
-      const double imaginary = uniform(random), real = uniform(random);
-      x[u] = Complex(real, imaginary);
-    }
-  std::vector<double> norm2(n);
-  for (int iteration = 0; iteration < options.power_iterations; ++iteration) {
-    for (int u = 0; u < n; ++u) x[u] *= system.mass[u];
-    x = solver.solve(x);
-    std::fill(norm2.begin(), norm2.end(), 0.0);
-    for (int u = 0; u < n; ++u) norm2[system.component[u]] += system.mass[u] * std::norm(x[u]);
-    for (int u = 0; u < n; ++u) {
-      const double s = norm2[system.component[u]];
-      if (s > 0) x[u] /= std::sqrt(s);
-    }
-  }
-  for (int u = 0; u < n; ++u)
-    if (system.free_component[u]) z[u] = x[u];
+  if (system.any_free)
+    inverse_iterations(system, options, [&](const Eigen::VectorXcd& b, Eigen::VectorXcd& x) {
+      x = solver.solve(b);
+      return true;
+    }, z);
   return z;
+}
+
+// The same by multigrid-preconditioned conjugate gradients on the hierarchy
+// of A. An inverse iteration starts from x / lambda, lambda the Rayleigh
+// quotient of the last iterate x: near convergence that is nearly A^{-1} M x,
+// so the later solves take few iterations. False when a solve did not converge.
+bool multigrid_solution(const field_multigrid::Hierarchy& hierarchy, const System& system,
+                        const CrossFieldOptions& options, Eigen::VectorXcd& z, int& iterations) {
+  auto solve = [&](const Eigen::VectorXcd& b, Eigen::VectorXcd& x) {
+    const field_multigrid::SolveResult result =
+        field_multigrid::conjugate_gradients(hierarchy, b, x, options.tolerance, options.max_iterations);
+    iterations += result.iterations;
+    return result.converged;
+  };
+  if (!solve(system.rhs, z)) return false;
+  if (!system.any_free) return true;
+  return inverse_iterations(system, options, [&](const Eigen::VectorXcd& b, Eigen::VectorXcd& x) {
+    const double energy = x.dot(hierarchy.matrix() * x).real(), mass = x.dot(b).real();
+    if (energy > 0 && mass > 0) x *= mass / energy;
+    return solve(b, x);
+  }, z);
 }
 
 }  // namespace
@@ -477,17 +510,10 @@ CrossField compute_cross_field(const Model& model, const CrossFieldOptions& opti
   report.unknowns = n;
   if (n > 0) {
     system.a = assemble_rows(mesh, unknown, vertex_of, diagonal, coupling, couples);
-    // The eigenvector of a curve-free component takes 20 solves: one
-    // factorization serves them better than as many iterative solves.
     bool solved = false;
-    if (options.solver == CrossFieldSolver::multigrid && !system.any_free && n >= options.multigrid_min_unknowns) {
+    if (options.solver == CrossFieldSolver::multigrid && n >= options.multigrid_min_unknowns) {
       const field_multigrid::Hierarchy hierarchy(std::move(system.a));  // its matrix() serves the CG
-      if (hierarchy.valid()) {
-        const field_multigrid::SolveResult result =
-            field_multigrid::conjugate_gradients(hierarchy, system.rhs, z, options.tolerance, options.max_iterations);
-        solved = result.converged;
-        report.iterations = result.iterations;
-      }
+      solved = hierarchy.valid() && multigrid_solution(hierarchy, system, options, z, report.iterations);
       if (!solved) system.a = hierarchy.matrix();  // back for the direct solve (rare)
       report.solver = CrossFieldSolver::multigrid;
       report.fell_back = !solved;

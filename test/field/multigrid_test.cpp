@@ -112,7 +112,11 @@ TEST_CASE("cross-field: the multigrid solve agrees with the direct one", "[field
     return model;
   }();
   const Model disk = build(shapes::disk(40));
-  for (const Model* model : {&disk, &box}) {
+  // Without curves: the eigenvector by inverse iterations with CG solves, the
+  // same random start as the direct route's.
+  const Model sphere = build(shapes::sphere(1, 13));
+  const Model torus = build(shapes::torus(2, 0.7, 40, 16));
+  for (const Model* model : {&disk, &box, &sphere, &torus}) {
     CrossFieldOptions direct_options;
     direct_options.solver = CrossFieldSolver::direct;
     const CrossField direct = compute_cross_field(*model, direct_options);
@@ -122,7 +126,7 @@ TEST_CASE("cross-field: the multigrid solve agrees with the direct one", "[field
     CHECK(iterative.solve().solver == CrossFieldSolver::multigrid);
     CHECK_FALSE(iterative.solve().fell_back);
     CHECK(iterative.solve().iterations > 1);
-    CHECK(iterative.solve().iterations <= CrossFieldOptions().max_iterations);
+    CHECK(iterative.solve().iterations <= (CrossFieldOptions().power_iterations + 1) * CrossFieldOptions().max_iterations);
     CHECK(direct.solve().solver == CrossFieldSolver::direct);
     // A relative residual of 1e-6 moves the crosses by far less than a degree.
     CHECK(largest_angle(*model, direct, iterative) < 1e-4);
@@ -150,7 +154,7 @@ TEST_CASE("cross-field: the direct solve takes over when CG does not converge", 
   CHECK(largest_angle(model, direct, fallback) == 0);  // the same solve
   CHECK(fallback.singularities().size() == 4);
 
-  // A model without curves takes the direct solver for its eigenvector.
+  // Below the size threshold a model without curves keeps the direct solver too.
   const CrossField sphere = compute_cross_field(build(shapes::sphere(1, 13)));
   CHECK(sphere.solve().solver == CrossFieldSolver::direct);
   CHECK_FALSE(sphere.solve().fell_back);
