@@ -1,6 +1,7 @@
 #include "field/cross_field.hpp"
 
 #include <Eigen/CholmodSupport>
+#include <Eigen/Dense>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
@@ -342,10 +343,17 @@ Eigen::VectorXcd direct_solution(const System& system, const CrossFieldOptions& 
   return z;
 }
 
+// Iterates that span the warm start of an inverse iteration by the multigrid.
+constexpr std::size_t kWarmBasis = 4;
+
 // The same by multigrid-preconditioned conjugate gradients on the hierarchy
-// of A. An inverse iteration starts from x / lambda, lambda the Rayleigh
-// quotient of the last iterate x: near convergence that is nearly A^{-1} M x,
-// so the later solves take few iterations. False when a solve did not converge.
+// of A. False when a solve did not converge. An inverse iteration A y = M x
+// starts from the Galerkin solution in the span of the last kWarmBasis
+// iterates (x alone would give x / lambda, lambda its Rayleigh quotient): the
+// iterates converge slowly (the low eigenvalues of a torus lie close), so
+// they are mostly a few slow modes that this span nearly holds: on the 100k
+// torus the later solves take 4-6 CG iterations instead of 10-11 from
+// x / lambda, 146 in all instead of 215.
 bool multigrid_solution(const field_multigrid::Hierarchy& hierarchy, const System& system,
                         const CrossFieldOptions& options, Eigen::VectorXcd& z, int& iterations) {
   auto solve = [&](const Eigen::VectorXcd& b, Eigen::VectorXcd& x) {
@@ -356,9 +364,27 @@ bool multigrid_solution(const field_multigrid::Hierarchy& hierarchy, const Syste
   };
   if (!solve(system.rhs, z)) return false;
   if (!system.any_free) return true;
+  std::vector<Eigen::VectorXcd> basis, image;  // the last iterates, and A times them
   return inverse_iterations(system, options, [&](const Eigen::VectorXcd& b, Eigen::VectorXcd& x) {
-    const double energy = x.dot(hierarchy.matrix() * x).real(), mass = x.dot(b).real();
-    if (energy > 0 && mass > 0) x *= mass / energy;
+    if (basis.size() == kWarmBasis) {
+      basis.erase(basis.begin());
+      image.erase(image.begin());
+    }
+    basis.push_back(x);
+    image.push_back(hierarchy.matrix() * x);
+    const int m = static_cast<int>(basis.size());
+    Eigen::MatrixXcd projected(m, m);
+    Eigen::VectorXcd load(m);
+    for (int i = 0; i < m; ++i) {
+      for (int j = 0; j < m; ++j) projected(i, j) = basis[i].dot(image[j]);
+      load[i] = basis[i].dot(b);
+    }
+    // Consecutive iterates are nearly parallel: a rank-revealing solve.
+    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXcd> decomposition;
+    decomposition.setThreshold(1e-10);
+    const Eigen::VectorXcd coefficients = decomposition.compute(projected).solve(load);
+    x.setZero();
+    for (int i = 0; i < m; ++i) x += coefficients[i] * basis[i];
     return solve(b, x);
   }, z);
 }
