@@ -24,9 +24,9 @@ struct Geometry;
 
 enum class CrossFieldSolver {
   // Conjugate gradients preconditioned by a smoothed-aggregation multigrid
-  // V-cycle; the direct solve whenever they do not converge, for small
-  // systems, and for a model with a component that no curve touches (its
-  // eigenvector takes 20 solves).
+  // V-cycle (also for the inverse iterations of components that no curve
+  // touches); the direct solve whenever they do not converge, and for small
+  // systems.
   multigrid,
   // CHOLMOD's simplicial LDL^T of the whole system.
   direct,
