@@ -81,8 +81,11 @@ bool collapse_shape_ok(const Model& model, HalfedgeHandle h, const CollapseOptio
       corner[k] = u == v0 ? v1 : u;
       ++k;
     }
+    // Below min_quality only when no worse than before: a needle the fan
+    // already has (a point cut next to a T0 vertex) would otherwise refuse
+    // every candidate but the two that remove it.
     const double q = shape_quality(after[0], after[1], after[2]);
-    if (q < options.min_quality) return false;
+    if (q < options.min_quality && q < shape_quality(before[0], before[1], before[2])) return false;
     quality = std::min(quality, q);
     const Vec3 n0 = unit_normal(before[0], before[1], before[2]);
     const Vec3 n1 = unit_normal(after[0], after[1], after[2]);

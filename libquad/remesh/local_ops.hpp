@@ -55,7 +55,8 @@ struct CollapseOptions {
   // (then they must not get worse): no fold.
   double max_fold_angle = 90.0;
   // A changed triangle has shape quality 4 sqrt(3) area / sum of squared edge
-  // lengths (1 equilateral, 0 degenerate) at least this.
+  // lengths (1 equilateral, 0 degenerate) at least this, or at least what it
+  // had before.
   double min_quality = 0.01;
   // The removed vertex lies within this distance of the triangles that replace
   // it (0: no limit). An absolute length.

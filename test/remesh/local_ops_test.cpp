@@ -179,6 +179,41 @@ TEST_CASE("no collapse of the centre of a star: every choice would flip or flatt
   CHECK(counts(convex).faces == 8);
 }
 
+TEST_CASE("a needle already in the fan does not block the collapse that improves it", "[remesh]") {
+  // The centre of a fan whose ring has a boundary edge a-b 0.001 long: the
+  // needle (centre, a, b) has shape 0.0017. Onto u, next to a, it becomes
+  // (u, a, b) of shape 0.0034; onto any other ring vertex the needle gets
+  // worse or another one appears.
+  MeshSoup soup;
+  soup.points = {Vec3(0, 0, 0), Vec3(0.5, -0.05, 0), Vec3(1, 0, 0), Vec3(1, 0.001, 0)};
+  for (int i = 1; i <= 5; ++i) soup.points.push_back(Vec3(std::cos(i * M_PI / 3), std::sin(i * M_PI / 3), 0));
+  const int ring = static_cast<int>(soup.points.size()) - 1;
+  for (int i = 1; i <= ring; ++i) {
+    const int f[3] = {0, i, i % ring + 1};
+    soup.add_face(f, 3);
+  }
+  Model model = classified(soup);
+  const VertexHandle centre = vertex_at(model, Vec3(0, 0, 0));
+  REQUIRE(vertex_role(model, centre) == VertexRole::surface);
+  REQUIRE(collapse_vertex(model, centre));
+  CHECK(counts(model).faces == ring - 2);
+  CHECK_FALSE(vertex_at(model, Vec3(0, 0, 0)).is_valid());
+  int needles = 0;
+  for (auto f : model.mesh.faces()) {
+    Vec3 p[3];
+    int k = 0;
+    for (auto v : model.mesh.fv_range(f)) p[k++] = model.mesh.point(v);
+    const double area = ((p[1] - p[0]) % (p[2] - p[0])).norm() / 2;
+    const double squares = (p[1] - p[0]).sqrnorm() + (p[2] - p[1]).sqrnorm() + (p[0] - p[2]).sqrnorm();
+    if (4 * std::sqrt(3.0) * area / squares < 0.01) {
+      ++needles;
+      CHECK(vertex_at(model, Vec3(0.5, -0.05, 0)).is_valid());
+      CHECK(4 * std::sqrt(3.0) * area / squares > 0.003);  // (u, a, b)
+    }
+  }
+  CHECK(needles == 1);
+}
+
 TEST_CASE("swaps: never a curve edge, an interior diagonal of a flat square yes", "[remesh]") {
   Model model = classified(shapes::square(2));
   int curve_ok = 0, interior_ok = 0;
