@@ -171,13 +171,20 @@ class Front {
     set_.num_curve_points = static_cast<int>(set_.points.size());
     for (int i = 0; i < set_.num_curve_points; ++i) index_curve_point(i);
     seed_closed_components();
+    find_tips();
     const long long limit = options_.max_points > 0 ? options_.max_points : automatic_limit();
     // The FIFO queue of point indices: every point is pushed once (a seed,
     // or when accepted) and never removed; `head` is its front.
     std::vector<int> queue = seeds_;
     queue.reserve(queue.size() + static_cast<std::size_t>(std::min<long long>(limit, 1 << 24)));
     std::vector<Spawn> spawns;
-    for (std::size_t head = 0; head < queue.size(); ++head) {
+    for (std::size_t head = 0;; ++head) {
+      if (head == queue.size()) {
+        // The front is done: a tip it never reached starts a front of its own.
+        const int tip = place_unreached_tip();
+        if (tip < 0) break;
+        queue.push_back(tip);
+      }
       const int i = queue[head];
       spawns_of(i, spawns);
       for (const Spawn& s : spawns) {
@@ -347,17 +354,7 @@ class Front {
   // barycentric coordinates there.
   template <class F>
   void for_each_face_of_curve_point(const GeneratedPoint& p, F&& f) const {
-    if (p.kind == PointKind::corner) {
-      t0_.for_each_copy(p.vertex, [&](VertexHandle c) {
-        for (auto face : mesh_.vf_range(c)) {
-          Vec3 b(0, 0, 0);
-          int k = 0;
-          for (auto v : face.vertices()) b[k++] = v == c ? 1 : 0;
-          f(FaceHandle(face), b);
-        }
-      });
-      return;
-    }
+    if (p.kind == PointKind::corner) return for_each_face_at(p.vertex, f);
     const HalfedgeHandle h = mesh_.halfedge_handle(p.edge, 0);
     const int from = t0_.model_vertex(mesh_.from_vertex_handle(h)), to = t0_.model_vertex(mesh_.to_vertex_handle(h));
     for (EdgeHandle e : edges_.sheets(from, to))
@@ -372,6 +369,27 @@ class Front {
         }
         f(face, b);
       }
+  }
+
+  // Faces around vertex v (every copy), with v's barycentric coordinates there.
+  template <class F>
+  void for_each_face_at(VertexHandle v, F&& f) const {
+    t0_.for_each_copy(v, [&](VertexHandle c) {
+      for (auto face : mesh_.vf_range(c)) {
+        Vec3 b(0, 0, 0);
+        int k = 0;
+        for (auto u : face.vertices()) b[k++] = u == c ? 1 : 0;
+        f(FaceHandle(face), b);
+      }
+    });
+  }
+
+  // The T0 vertex a surface point lies exactly on (a tip's point), or none.
+  VertexHandle vertex_at(const GeneratedPoint& p) const {
+    int k = 0;
+    for (auto v : mesh_.fv_range(p.face))
+      if (p.bary[k++] == 1) return v;
+    return VertexHandle();
   }
 
   // The surfaces around curve or corner point i.
@@ -392,15 +410,28 @@ class Front {
     const GeneratedPoint& p = set_.points[i];
     spawns.clear();
     if (p.kind == PointKind::surface) {
-      const Cross c = cross_.cross_at(p.face, p.bary);
       // The direction back to the parent leads onto the parent: not walked.
       Vec3 back(0, 0, 0);
       if (p.parent >= 0) back = set_.points[p.parent].position - p.position;
       const double back_norm = back.norm();
-      for (const Vec3& d : {c.first, c.second, -c.first, -c.second}) {
+      auto spawn = [&](FaceHandle f, const Vec3& b, const Vec3& d) {
         if (OpenMesh::dot(d, back) > kCos45 * back_norm) ++report_.skipped_directions;
-        else spawns.push_back({p.face, p.bary, d});
+        else spawns.push_back({f, b, d});
+      };
+      const VertexHandle v = vertex_at(p);
+      if (!v.is_valid()) {
+        const Cross c = cross_.cross_at(p.face, p.bary);
+        for (const Vec3& d : {c.first, c.second, -c.first, -c.second}) spawn(p.face, p.bary, d);
+        return;
       }
+      // On a vertex, as from a corner: each face's directions inside its wedge.
+      for_each_face_at(v, [&](FaceHandle f, const Vec3& b) {
+        const Cross c = cross_.cross_at(f, b);
+        for (const Vec3& d : {c.first, c.second, -c.first, -c.second}) {
+          if (enters_wedge(v, f, d)) spawn(f, b, d);
+          else ++report_.skipped_directions;
+        }
+      });
       return;
     }
     for_each_face_of_curve_point(p, [&](FaceHandle f, const Vec3& b) {
@@ -430,10 +461,16 @@ class Front {
       }
       return false;
     }
-    // A corner: d inside the face's wedge, away from the curves at it.
+    return enters_wedge(p.vertex, f, d);
+  }
+
+  // Whether direction d (tangent to face f) leaves vertex v into f: inside
+  // the face's wedge at v, away from the curves at v.
+  bool enters_wedge(VertexHandle v, FaceHandle f, const Vec3& d) const {
+    const auto h = face_halfedges(mesh_, f);
     for (int k = 0; k < 3; ++k) {
       const VertexHandle c = mesh_.to_vertex_handle(h[k]);
-      if (t0_.model_vertex(c) != t0_.model_vertex(p.vertex)) continue;
+      if (t0_.model_vertex(c) != t0_.model_vertex(v)) continue;
       const HalfedgeHandle out = h[(k + 1) % 3], in = h[k];  // c -> next, previous -> c
       const Vec3 e1 = mesh_.point(mesh_.to_vertex_handle(out)) - mesh_.point(c);
       const Vec3 e2 = mesh_.point(mesh_.from_vertex_handle(in)) - mesh_.point(c);
@@ -468,7 +505,14 @@ class Front {
     p.surface = t0_.surface(w.face);
     p.label = 1 - from.label;
     p.parent = parent;
-    if (excluded(p)) return ++report_.rejected_exclusion, -1;
+    const Blocking blocking = blocking_of(p);
+    // The front has reached a tip: the tip's point takes the candidate's place.
+    if (blocking.tip >= 0) return place_tip(blocking.tip, parent);
+    if (blocking.point) return ++report_.rejected_exclusion, -1;
+    return add_surface_point(p);
+  }
+
+  int add_surface_point(const GeneratedPoint& p) {
     const int index = static_cast<int>(set_.points.size());
     set_.points.push_back(p);
     trees_.at(p.surface).insert(entry(index));
@@ -477,10 +521,11 @@ class Front {
   }
 
   // Point i's entry in the index: a cube of a hundredth of the smallest size.
-  PointEntry entry(int i) const {
-    const Vec3& x = set_.points[i].position;
+  PointEntry entry(int i) const { return entry_at(set_.points[i].position, i); }
+  // Tip k waiting for the front is indexed as -1 - k.
+  PointEntry entry_at(const Vec3& x, int id) const {
     const double pad = 0.01 * size_.min();
-    return PointEntry(box_tree::box_around({x - Vec3(pad, pad, pad), x + Vec3(pad, pad, pad)}), i);
+    return PointEntry(box_tree::box_around({x - Vec3(pad, pad, pad), x + Vec3(pad, pad, pad)}), id);
   }
 
   // Calls f(j) for every point j indexed on `surface` whose box meets the
@@ -507,19 +552,114 @@ class Front {
     return {cross_.cross_at(p.face, p.bary), cross_.face_crosses(p.face).n, size_.size_at(p.face, p.bary)};
   }
 
-  // An existing point of p's surface within alpha h(p) of p in the
-  // L-infinity norm of p's frame (cross first, second, face normal).
-  bool excluded(const GeneratedPoint& p) const {
+  struct Blocking {
+    bool point = false;  // an existing point of p's surface within alpha h(p) of p, in p's frame
+    int tip = -1;        // a waiting tip of p's surface that near, in p's frame or in the tip's
+  };
+  // The L-infinity norm of a frame: cross first, second, face normal. A
+  // waiting tip blocks in both frames, so that no point accepted before the
+  // tip's lies in the tip's exclusion cube either.
+  Blocking blocking_of(const GeneratedPoint& p) const {
     const Frame frame = frame_of(p);
     const double r = options_.alpha * frame.h;
-    Vec3 reach;  // the axis-aligned box of the frame's cube of half side r
+    Vec3 reach;  // the axis-aligned box of the frame's cube of half side r, or of a tip's
     for (int k = 0; k < 3; ++k)
-      reach[k] = r * (std::fabs(frame.c.first[k]) + std::fabs(frame.c.second[k]) + std::fabs(frame.n[k]));
-    bool inside = false;
+      reach[k] = std::max(r * (std::fabs(frame.c.first[k]) + std::fabs(frame.c.second[k]) + std::fabs(frame.n[k])),
+                          tip_reach_);
+    Blocking blocking;
     for_each_near(p.surface, p.position, reach, [&](int j) {
-      inside = inside || frame.holds(set_.points[j].position - p.position, r);
+      if (j >= 0) return void(blocking.point = blocking.point || frame.holds(set_.points[j].position - p.position, r));
+      const Tip& tip = tips_[-1 - j];
+      const Vec3 d = tip.point.position - p.position;
+      if (blocking.tip < 0 && (frame.holds(d, r) || tip.frame.holds(-d, options_.alpha * tip.frame.h)))
+        blocking.tip = -1 - j;
     });
-    return inside;
+    return blocking;
+  }
+
+  // --- tips (PointOptions::tip_height_rel) ---
+
+  struct Tip {
+    GeneratedPoint point;  // label and parent set when placed
+    Frame frame;
+    bool placed = false;
+  };
+
+  // The tips, indexed on their surfaces to wait for the front; a tip within
+  // the exclusion of a curve point, a seed or an earlier tip is left out.
+  void find_tips() {
+    if (!(options_.tip_height_rel > 0)) return;
+    const double bar = options_.tip_height_rel * bbox_diagonal(mesh_);
+    std::vector<Vec3> link;
+    for (auto v : mesh_.vertices()) {
+      if (v.deleted() || mesh_.is_boundary(v) || t0_.is_corner(v) || t0_.has_copies(v)) continue;
+      bool on_feature = false;
+      for (auto e : v.edges()) on_feature = on_feature || is_feature(t0_, e);
+      if (on_feature) continue;
+      const Vec3 x = mesh_.point(v);
+      const double h = size_.at(v);
+      link.clear();
+      for (auto u : v.vertices()) {
+        const Vec3 d = mesh_.point(u) - x;
+        const double l = d.norm();
+        link.push_back(x + (l > h ? h / l : 1.0) * d);
+      }
+      Vec3 centroid(0, 0, 0), area(0, 0, 0);
+      for (std::size_t k = 0; k < link.size(); ++k) {
+        centroid += link[k];
+        area += OpenMesh::cross(link[k] - x, link[(k + 1) % link.size()] - x);
+      }
+      centroid /= static_cast<double>(link.size());
+      const double a = area.norm();
+      if (!(a > 0) || !(std::fabs(OpenMesh::dot(x - centroid, area)) > bar * a)) continue;
+      Tip tip;
+      tip.point.kind = PointKind::surface;
+      tip.point.face = *mesh_.vf_range(v).begin();
+      for_each_face_at(v, [&](FaceHandle f, const Vec3& b) {
+        if (f == tip.point.face) tip.point.bary = b;
+      });
+      tip.point.position = x;
+      tip.point.surface = t0_.surface(tip.point.face);
+      tip.frame = frame_of(tip.point);
+      const Blocking blocking = blocking_of(tip.point);
+      if (blocking.point || blocking.tip >= 0) continue;
+      const int k = static_cast<int>(tips_.size());
+      tips_.push_back(tip);
+      trees_.at(tip.point.surface).insert(entry_at(x, -1 - k));
+      // A candidate lies in the tip's cube only if within sqrt(3) alpha h of it.
+      tip_reach_ = std::max(tip_reach_, std::sqrt(3.0) * options_.alpha * tip.frame.h);
+    }
+  }
+
+  // Places tip k as the point of `parent` (-1: none, label 0); its index.
+  // Not reached by the front, it counts as a seed: no candidate placed it.
+  int place_tip(int k, int parent, bool reached = true) {
+    Tip& tip = tips_[k];
+    tip.placed = true;
+    trees_.at(tip.point.surface).remove(entry_at(tip.point.position, -1 - k));
+    GeneratedPoint p = tip.point;
+    p.parent = parent;
+    p.label = parent >= 0 ? 1 - set_.points[parent].label : 0;
+    ++report_.tip_points;
+    if (!reached) ++report_.seed_points;
+    return add_surface_point(p);
+  }
+
+  // The first tip the front did not reach, placed as the child of the
+  // nearest point of its surface; -1 when there is none.
+  int place_unreached_tip() {
+    for (std::size_t k = next_unreached_; k < tips_.size(); ++k) {
+      if (tips_[k].placed) continue;
+      next_unreached_ = k + 1;
+      const Vec3& x = tips_[k].point.position;
+      int nearest = -1;
+      trees_.at(tips_[k].point.surface)
+          .query(bgi::nearest(box_tree::box_point(x), 1) && bgi::satisfies([](const PointEntry& e) { return e.second >= 0; }),
+                 boost::make_function_output_iterator([&](const PointEntry& e) { nearest = e.second; }));
+      return place_tip(static_cast<int>(k), nearest, false);
+    }
+    next_unreached_ = tips_.size();
+    return -1;
   }
 
   // --- the relaxation (PointOptions::relax_iterations) ---
@@ -557,6 +697,7 @@ class Front {
   // lattice offsets of h in its frame; `near` is scratch space.
   void relax_point(int i, std::vector<int>& near) {
     const GeneratedPoint& p = set_.points[i];
+    if (vertex_at(p).is_valid()) return;  // a tip's point stays on its tip
     const Frame& frame = frames_[i];
     const double h = frame.h;
     // One query for the residual and the exclusion test after the move: the
@@ -645,6 +786,9 @@ class Front {
   std::vector<int> seeds_;         // curve points in curve order (corners once)
   std::vector<char> seeded_;       // per point: in seeds_
   std::vector<Frame> frames_;      // per surface point during the relaxation: its frame where it is now
+  std::vector<Tip> tips_;
+  double tip_reach_ = 0;           // the largest half side of a tip's cube's axis-aligned box
+  std::size_t next_unreached_ = 0;  // tips before it are placed
   PointSet set_;
 };
 

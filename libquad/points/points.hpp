@@ -6,7 +6,9 @@
 // four candidates per point along the cross directions at distance h, found by
 // walking T0, and keeps those outside every existing point's L-infinity
 // exclusion square in the cross frame. A new point takes the label opposite to
-// its parent's.
+// its parent's. A T0 vertex off the curves that stands out of the surface the
+// points span (a tip) gets a point exactly on it, taken by the front when it
+// reaches the tip.
 #pragma once
 
 #include <string>
@@ -38,7 +40,8 @@ struct GeneratedPoint {
   int curve = -1;       // curve id of a curve point; -1 otherwise
   int label = 0;        // bipartite label 0/1
   int parent = -1;      // index of the point that spawned it; -1 for corner and curve points and for
-                        // the seed of a closed part of a surface that no curve touches (a sphere)
+                        // the seed of a closed part of a surface that no curve touches (a sphere).
+                        // A tip the front never reached: its nearest point
 };
 
 // Curve points (corners first, then each curve in order, model-vertex chain
@@ -69,6 +72,15 @@ struct PointOptions {
   // is, with more irregular vertices, and make the stage 3-4 times slower:
   // not the default.
   int relax_iterations = 0;
+  // A T0 vertex off the curves and boundaries that stands farther than this
+  // fraction of T0's bounding-box diagonal above the plane of its link (its
+  // neighbours, each brought within h of it along its edge: the points
+  // nearest to it lie about h away) is a tip: it gets a surface point exactly
+  // on it. Otherwise the points span a surface below the tip and the remesher
+  // cannot remove it within its distance bar (RemeshOptions::max_distance_rel,
+  // 1.8e-3 of the diagonal): two thirds of it, as the beetle kept vertices
+  // 0.76 of the bar high (docs/algorithms/points.md). 0 turns tips off.
+  double tip_height_rel = 1.2e-3;
   // Triangles one walk may visit before the candidate is given up.
   int max_walk_triangles = 10000;
   // Accepted surface points at most: 0 derives a bound from the area and the
@@ -81,7 +93,9 @@ struct PointReport {
   int corner_points = 0;
   int curve_points = 0;    // on curve edges (corners not counted)
   int surface_points = 0;  // seeds included
-  int seed_points = 0;     // surface points without a parent (closed parts without curves)
+  int seed_points = 0;     // surface points no candidate placed: without a parent (closed parts
+                           // without curves), or on a tip the front never reached
+  int tip_points = 0;      // surface points on a tip vertex (PointOptions::tip_height_rel)
   int candidates = 0;               // spawned directions that were walked
   int skipped_directions = 0;       // not walked: along a curve, out of the surface, back to the parent
   int rejected_exclusion = 0;       // too close to an existing point

@@ -7,6 +7,7 @@
 #include "field/cross_field.hpp"
 #include "field/size_field.hpp"
 #include "points/points.hpp"
+#include "remesh/remesh.hpp"
 #include "points_checks.hpp"
 
 using namespace lq;
@@ -300,4 +301,66 @@ TEST_CASE("points do not depend on the scale of the model", "[points]") {
     CHECK(scaled.surface_points == unit.surface_points);
     CHECK(scaled.candidates == unit.candidates);
   }
+}
+
+TEST_CASE("a tip smaller than the size gets a point on it, and the remesher removes every original", "[points]") {
+  // The unit square, 4 x 4 cells, its middle vertex lifted 0.04 (h = 0.1):
+  // a cone tip of 4.4 degrees (classify makes corners from 8), 1.1% of the
+  // diagonal above its neighbours brought within h. Points about h around it would leave it
+  // more than the remesher's distance bar above their triangles.
+  MeshSoup soup = shapes::square(4);
+  int middle = -1;
+  for (std::size_t i = 0; i < soup.points.size(); ++i)
+    if ((soup.points[i] - Vec3(0.5, 0.5, 0)).norm() < 1e-12) middle = static_cast<int>(i);
+  REQUIRE(middle >= 0);
+  soup.points[middle][2] = 0.04;
+  const Vec3 tip = soup.points[middle];
+  const Model t0 = classified(soup);
+  REQUIRE(t0.curves.size() == 4);
+  int corners = 0, on_tip = 0, valence = 0;
+  for (auto v : t0.mesh.vertices()) {
+    corners += t0.is_corner(v) ? 1 : 0;
+    if ((t0.mesh.point(v) - tip).norm() < 1e-12 && !t0.is_corner(v)) ++on_tip, valence = t0.mesh.valence(v);
+  }
+  REQUIRE(corners == 4);
+  REQUIRE(on_tip == 1);
+  REQUIRE(valence == 6);
+  const CrossField cross = compute_cross_field(t0);
+  const SizeField size = uniform(t0, 0.1);
+  const auto points_on_tip = [&](const PointSet& set) {
+    int n = 0;
+    for (const GeneratedPoint& p : set.points) n += (p.position - tip).norm() < 1e-9 ? 1 : 0;
+    return n;
+  };
+  const auto remeshed = [&](const PointSet& set) {
+    Model model = t0;
+    return remesh_to_points(model, set).report;
+  };
+
+  PointReport report;
+  const PointSet set = generate_points(t0, cross, size, {}, &report);
+  // The tip, and its 6 neighbours: each stands 0.04 h / 0.25 above the plane
+  // of its own link, which holds the tip.
+  CHECK(report.tip_points == 1 + valence);
+  CHECK(points_on_tip(set) == 1);
+  test::check_on_t0(t0, set, 1e-12);
+  test::check_curves_and_corners(t0, set);
+  CHECK(test::check_exclusion(t0, cross, size, set, PointOptions().alpha) > 0);
+  const RemeshReport with_tip = remeshed(set);
+  // The curve points at 0.5 snap to the middles of the sides.
+  CHECK(with_tip.points_snapped == 4 + 1 + valence);
+  CHECK(with_tip.originals == 25 - 4 - 4 - 1 - valence);  // all but the corners and the snapped ones
+  CHECK(with_tip.originals_removed == with_tip.originals);
+
+  // Without tips no point lands on it and the remesher has to keep originals.
+  PointOptions no_tips;
+  no_tips.tip_height_rel = 0;
+  const PointSet plain = generate_points(t0, cross, size, no_tips, &report);
+  CHECK(report.tip_points == 0);
+  CHECK(points_on_tip(plain) == 0);
+  const RemeshReport without = remeshed(plain);
+  CHECK(without.points_snapped == 4);
+  CHECK(without.originals == 25 - 4 - 4);
+  CHECK(without.originals_kept_surface > 0);
+  CHECK(without.originals_removed + without.originals_kept_surface == without.originals);
 }
