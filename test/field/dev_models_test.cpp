@@ -146,6 +146,7 @@ TEST_CASE("the multigrid solve on the dev models: the direct solve's singulariti
     }
     CHECK(worst < 1e-2);
   }
-  // Only models with a curve-free component (or no unknown) keep the direct solve.
-  CHECK(by_multigrid > models.size() / 2);
+  // Curve-free components take it too: only a model without unknowns (thingi
+  // 138207) keeps the direct solve.
+  CHECK(by_multigrid + 1 == models.size());
 }
