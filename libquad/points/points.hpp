@@ -78,9 +78,11 @@ struct PointOptions {
   // nearest to it lie about h away) is a tip: it gets a surface point exactly
   // on it. Otherwise the points span a surface below the tip and the remesher
   // cannot remove it within its distance bar (RemeshOptions::max_distance_rel,
-  // 1.8e-3 of the diagonal): two thirds of it, as the beetle kept vertices
-  // 0.76 of the bar high (docs/algorithms/points.md). 0 turns tips off.
-  double tip_height_rel = 1.2e-3;
+  // 1.8e-3 of the diagonal). 1.2e-3 (two thirds of the bar; the beetle kept
+  // vertices 0.76 of the bar high) removes 99.0% of the beetle's originals
+  // instead of 97.8%, but its quad mesh then has one inverted quad and other
+  // models lower sj_min (docs/algorithms/points.md): 0, off, by default.
+  double tip_height_rel = 0;
   // Triangles one walk may visit before the candidate is given up.
   int max_walk_triangles = 10000;
   // Accepted surface points at most: 0 derives a bound from the area and the

@@ -337,8 +337,10 @@ TEST_CASE("a tip smaller than the size gets a point on it, and the remesher remo
     return remesh_to_points(model, set).report;
   };
 
+  PointOptions tips;
+  tips.tip_height_rel = 1.2e-3;
   PointReport report;
-  const PointSet set = generate_points(t0, cross, size, {}, &report);
+  const PointSet set = generate_points(t0, cross, size, tips, &report);
   // The tip, and its 6 neighbours: each stands 0.04 h / 0.25 above the plane
   // of its own link, which holds the tip.
   CHECK(report.tip_points == 1 + valence);
@@ -352,10 +354,9 @@ TEST_CASE("a tip smaller than the size gets a point on it, and the remesher remo
   CHECK(with_tip.originals == 25 - 4 - 4 - 1 - valence);  // all but the corners and the snapped ones
   CHECK(with_tip.originals_removed == with_tip.originals);
 
-  // Without tips no point lands on it and the remesher has to keep originals.
-  PointOptions no_tips;
-  no_tips.tip_height_rel = 0;
-  const PointSet plain = generate_points(t0, cross, size, no_tips, &report);
+  // Without tips (the default) no point lands on it and the remesher has to
+  // keep originals.
+  const PointSet plain = generate_points(t0, cross, size, {}, &report);
   CHECK(report.tip_points == 0);
   CHECK(points_on_tip(plain) == 0);
   const RemeshReport without = remeshed(plain);
