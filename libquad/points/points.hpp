@@ -6,9 +6,9 @@
 // four candidates per point along the cross directions at distance h, found by
 // walking T0, and keeps those outside every existing point's L-infinity
 // exclusion square in the cross frame. A new point takes the label opposite to
-// its parent's. A T0 vertex off the curves that stands out of the surface the
-// points span (a tip) gets a point exactly on it, taken by the front when it
-// reaches the tip.
+// its parent's. Optionally (PointOptions::tip_height_rel) a T0 vertex off the
+// curves that stands out of the surface the points span (a tip) gets a point
+// exactly on it, taken by the front when it reaches the tip.
 #pragma once
 
 #include <string>
