@@ -87,6 +87,18 @@ bool all_quad(const QuadModel& model) {
   return true;
 }
 
+// Bottom row x0 a v b y0 on y = 0, top row d c e on y = 1: the middle quad
+// (a, v, b, c) has a straight angle at v.
+MeshSoup flat_quad_row() {
+  MeshSoup soup;
+  soup.points = {Vec3(-2, 0, 0), Vec3(-1, 0, 0), Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0),
+                 Vec3(-2, 1, 0), Vec3(0, 1, 0),  Vec3(2, 1, 0)};
+  soup.add_face({0, 1, 6, 5});
+  soup.add_face({1, 2, 3, 6});
+  soup.add_face({3, 4, 7, 6});
+  return soup;
+}
+
 }  // namespace
 
 TEST_CASE("a jittered planar grid smooths back to a near-regular grid", "[smooth]") {
@@ -214,15 +226,8 @@ TEST_CASE("a Laplacian move that would invert a quad is undone", "[smooth]") {
 }
 
 TEST_CASE("a flat quad at a boundary vertex is split so the vertex gets two quads", "[smooth]") {
-  // Bottom row x0 a v b y0 on y = 0, top row d c e on y = 1: the middle quad
-  // (a, v, b, c) has a straight angle at v.
-  MeshSoup soup;
-  soup.points = {Vec3(-2, 0, 0), Vec3(-1, 0, 0), Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0),
-                 Vec3(-2, 1, 0), Vec3(0, 1, 0),  Vec3(2, 1, 0)};
-  soup.add_face({0, 1, 6, 5});
-  soup.add_face({1, 2, 3, 6});
-  soup.add_face({3, 4, 7, 6});
-  QuadModel quads = build_model<PolyMesh>(soup);
+  // flat_quad_row: the middle quad has a straight angle at v = (0, 0).
+  QuadModel quads = build_model<PolyMesh>(flat_quad_row());
   mark(quads, rectangle_sides(2, 0, 1), rectangle_corners(-2, 2, 0, 1));
   const double before = min_sj(quads);
   REQUIRE(std::abs(before) < 1e-12);
@@ -249,17 +254,11 @@ TEST_CASE("a flat quad at a boundary vertex is split so the vertex gets two quad
 }
 
 TEST_CASE("a flat quad at a corner is split so the corner gets two quads", "[smooth]") {
-  // The layout of the test above, but v = (0, 0) is a corner between two
+  // flat_quad_row again, but v = (0, 0) is a corner between two
   // bottom curves (x < 0: curve 4, x > 0: curve 0): the split does not move
   // v, so corners take it too (the inner-quad split would make five quads
   // of the flat one instead).
-  MeshSoup soup;
-  soup.points = {Vec3(-2, 0, 0), Vec3(-1, 0, 0), Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0),
-                 Vec3(-2, 1, 0), Vec3(0, 1, 0),  Vec3(2, 1, 0)};
-  soup.add_face({0, 1, 6, 5});
-  soup.add_face({1, 2, 3, 6});
-  soup.add_face({3, 4, 7, 6});
-  QuadModel quads = build_model<PolyMesh>(soup);
+  QuadModel quads = build_model<PolyMesh>(flat_quad_row());
   const auto sides = rectangle_sides(2, 0, 1);
   auto curve_of = [&](const Vec3& m) { return sides(m) == 0 && m[0] < 0 ? 4 : sides(m); };
   std::vector<Vec3> corners = rectangle_corners(-2, 2, 0, 1);
