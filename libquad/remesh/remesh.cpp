@@ -56,6 +56,9 @@ constexpr double kMinSwapGain = 1e-6;
 // from T0 faces.
 constexpr double kFlatTolerance = 1e-9;
 
+// Rounding slack of the plane test of a T0 face (times T0's diagonal).
+constexpr double kPlaneSlack = 1e-9;
+
 // Whether a triangle fits T0, by a key of its vertices: open addressing with
 // linear probing in one array (std::unordered_map's node per entry made its
 // lookups cache misses: a quarter of the Delaunay swaps' time on the beetle).
@@ -206,11 +209,14 @@ class Remesher {
   }
 
   // Whether T0 face `face` may lie nearer to p than `bound`: outside its
-  // bounding sphere by `bound` or more, it cannot (a test far cheaper than
-  // the closest point).
+  // bounding sphere by `bound` or more, or further than that from its plane,
+  // it cannot (tests far cheaper than the closest point; the plane skips most
+  // neighbours in a descent). The plane's slack only covers rounding: what it
+  // skips could never have been nearer, so the answer is the same.
   bool may_be_nearer(const Vec3& p, int face, double bound) const {
     const double reach = bound + t0_radius_[face];
-    return (p - t0_centre_[face]).sqrnorm() < reach * reach;
+    if ((p - t0_centre_[face]).sqrnorm() >= reach * reach) return false;
+    return std::abs((p - t0_corners_[face][0]) | t0_normals_[face]) <= bound + kPlaneSlack * diagonal_;
   }
 
   struct T0Hit {
