@@ -497,12 +497,16 @@ class Front {
     report_.walk_triangles += w.triangles;
     if (w.status == WalkStatus::left_surface) return ++report_.rejected_left_surface, -1;
     if (w.status == WalkStatus::failed) return ++report_.rejected_walk, -1;
-    GeneratedPoint p;
-    p.kind = PointKind::surface;
-    p.face = w.face;
-    p.bary = w.bary;
-    p.position = point_on_face(mesh_, w.face, w.bary);
-    p.surface = t0_.surface(w.face);
+    GeneratedPoint p = surface_point_at(w);
+    if (options_.row_alignment > 0) {
+      // A second walk to the step that puts the candidate on its neighbours' row.
+      const double step = aligned_step(p, s.direction, h);
+      if (step != h) {
+        const WalkResult aligned = walk(t0_, s.face, from.position, s.direction, step, options_.max_walk_triangles);
+        report_.walk_triangles += aligned.triangles;
+        if (aligned.status == WalkStatus::found) p = surface_point_at(aligned), ++report_.aligned_candidates;
+      }
+    }
     p.label = 1 - from.label;
     p.parent = parent;
     const Blocking blocking = blocking_of(p);
@@ -510,6 +514,53 @@ class Front {
     if (blocking.tip >= 0) return place_tip(blocking.tip, parent);
     if (blocking.point) return ++report_.rejected_exclusion, -1;
     return add_surface_point(p);
+  }
+
+  // The surface point where walk w ended (label and parent unset).
+  GeneratedPoint surface_point_at(const WalkResult& w) const {
+    GeneratedPoint p;
+    p.kind = PointKind::surface;
+    p.face = w.face;
+    p.bary = w.bary;
+    p.position = point_on_face(mesh_, w.face, w.bary);
+    p.surface = t0_.surface(w.face);
+    return p;
+  }
+
+  // The front steps h along the cross at each point, so rows drift where the
+  // field turns: points of the next row, each h ahead of its own parent, end
+  // up sheared against the row beside them (the rhombic cells of issue 6).
+  // The step from the parent that puts candidate c, found h along d, on the
+  // row of its neighbours beside it (offset across d within 0.5 to 1.5 h,
+  // along d within h / 2): h plus their mean offset along d, by at most
+  // row_alignment h; h when there are none or the offset is below h / 100.
+  double aligned_step(const GeneratedPoint& c, const Vec3& d, double h) const {
+    const Cross cross = cross_.cross_at(c.face, c.bary);
+    const Vec3 n = cross_.face_crosses(c.face).n;
+    const bool first = std::fabs(OpenMesh::dot(cross.first, d)) >= std::fabs(OpenMesh::dot(cross.second, d));
+    Vec3 along = first ? cross.first : cross.second;
+    const Vec3 across = first ? cross.second : cross.first;
+    if (OpenMesh::dot(along, d) < 0) along = -along;
+    double sum = 0;
+    int count = 0;
+    for_each_near(c.surface, c.position, box_reach(along, across, n, Vec3(0.5 * h, 1.5 * h, 0.5 * h)), [&](int j) {
+      if (j < 0) return;  // a waiting tip is no point yet
+      const Vec3 o = set_.points[j].position - c.position;
+      const double u = OpenMesh::dot(o, along), v = std::fabs(OpenMesh::dot(o, across));
+      if (std::fabs(u) < 0.5 * h && v > 0.5 * h && v < 1.5 * h && std::fabs(OpenMesh::dot(o, n)) < 0.5 * h)
+        sum += u, ++count;
+    });
+    if (count == 0) return h;
+    const double shift = std::clamp(sum / count, -options_.row_alignment * h, options_.row_alignment * h);
+    return std::fabs(shift) < 0.01 * h ? h : h + shift;
+  }
+
+  // The half sides of the axis-aligned box of the box with half sides r[0],
+  // r[1], r[2] along the orthonormal a, b, n.
+  static Vec3 box_reach(const Vec3& a, const Vec3& b, const Vec3& n, const Vec3& r) {
+    Vec3 reach;
+    for (int k = 0; k < 3; ++k) reach[k] = r[0] * std::fabs(a[k]) + r[1] * std::fabs(b[k]) + r[2] * std::fabs(n[k]);
+    return reach;
   }
 
   int add_surface_point(const GeneratedPoint& p) {
@@ -562,10 +613,9 @@ class Front {
   Blocking blocking_of(const GeneratedPoint& p) const {
     const Frame frame = frame_of(p);
     const double r = options_.alpha * frame.h;
-    Vec3 reach;  // the axis-aligned box of the frame's cube of half side r, or of a tip's
-    for (int k = 0; k < 3; ++k)
-      reach[k] = std::max(r * (std::fabs(frame.c.first[k]) + std::fabs(frame.c.second[k]) + std::fabs(frame.n[k])),
-                          tip_reach_);
+    // The axis-aligned box of the frame's cube of half side r, or of a tip's.
+    Vec3 reach = box_reach(frame.c.first, frame.c.second, frame.n, Vec3(r, r, r));
+    for (int k = 0; k < 3; ++k) reach[k] = std::max(reach[k], tip_reach_);
     Blocking blocking;
     for_each_near(p.surface, p.position, reach, [&](int j) {
       if (j >= 0) return void(blocking.point = blocking.point || frame.holds(set_.points[j].position - p.position, r));
@@ -805,6 +855,8 @@ PointSet generate_points(const Model& t0, const CrossField& cross, const SizeFie
                          PointReport* report) {
   if (!(options.alpha > 0) || !(options.alpha <= 2))
     throw InputError("points: alpha must be in (0, 2], not " + std::to_string(options.alpha));
+  if (!(options.row_alignment >= 0) || !(options.row_alignment <= 0.5))
+    throw InputError("points: row_alignment must be in [0, 0.5], not " + std::to_string(options.row_alignment));
   if (options.relax_iterations < 0) throw InputError("points: relax_iterations must not be negative");
   if (options.max_walk_triangles < 1) throw InputError("points: max_walk_triangles must be at least 1");
   if (options.max_points < 0) throw InputError("points: max_points must not be negative");

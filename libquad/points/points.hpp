@@ -4,9 +4,10 @@
 // Curves are sampled first (an even number of segments per curve, labels
 // alternating from the corners); then a first-in-first-out front spawns up to
 // four candidates per point along the cross directions at distance h, found by
-// walking T0, and keeps those outside every existing point's L-infinity
-// exclusion square in the cross frame. A new point takes the label opposite to
-// its parent's. Optionally (PointOptions::tip_height_rel) a T0 vertex off the
+// walking T0 (optionally, PointOptions::row_alignment, walked again onto the
+// row of the points beside it), and keeps those outside every existing
+// point's L-infinity exclusion square in the cross frame. A new point takes
+// the label opposite to its parent's. Optionally (PointOptions::tip_height_rel) a T0 vertex off the
 // curves that stands out of the surface the points span (a tip) gets a point
 // exactly on it, taken by the front when it reaches the tip.
 #pragma once
@@ -61,6 +62,16 @@ struct PointOptions {
   // (docs/algorithms/points.md): 0.7% of the points closer than 0.75 h to
   // their nearest neighbour (4% at 0.7), 87% of the ideal density.
   double alpha = 0.75;
+  // The front steps h from a point along its cross; where the field turns,
+  // a row drifts against the row beside it and T1 gets sheared cells. With
+  // row_alignment > 0, a candidate that has points beside it (across its
+  // direction at about h) is walked again, to h plus their mean offset along
+  // its direction (at most row_alignment h), so that it stands on their row.
+  // 0.2 (the best measured) raises T1's right-angled share by 4-9 points on
+  // the organic models, but the final quads get a little more irregular
+  // vertices, two models fall below 99% removed originals and the stage
+  // takes 1.7 times as long (docs/algorithms/points.md): 0, off, by default.
+  double row_alignment = 0;
   // Sweeps of a relaxation of the surface points in their cross frame after
   // the front: each point moves towards where its neighbours would sit at
   // lattice offsets of h (axis and diagonal) in its frame, by half the mean
@@ -100,6 +111,7 @@ struct PointReport {
   int tip_points = 0;      // surface points on a tip vertex (PointOptions::tip_height_rel)
   int candidates = 0;               // spawned directions that were walked
   int skipped_directions = 0;       // not walked: along a curve, out of the surface, back to the parent
+  int aligned_candidates = 0;       // walked again onto their neighbours' row (PointOptions::row_alignment)
   int rejected_exclusion = 0;       // too close to an existing point
   int rejected_left_surface = 0;    // the walk reached a curve or a boundary first
   int rejected_walk = 0;            // degenerate geometry or too many triangles

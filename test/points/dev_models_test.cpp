@@ -56,6 +56,16 @@ TEST_CASE("points on the dev models", "[points][dev]") {
     CHECK(relaxed_set.points.size() == set.points.size());
     test::check_on_t0(model, relaxed_set, 1e-9 * bbox_diagonal(model.mesh));
     test::check_exclusion(model, cross, size, relaxed_set, PointOptions().alpha);
+    // The aligned points (PointOptions::row_alignment): on T0, inside their
+    // surfaces, exclusion kept.
+    PointOptions aligned;
+    aligned.row_alignment = 0.2;
+    PointReport aligned_report;
+    const PointSet aligned_set = generate_points(model, cross, size, aligned, &aligned_report);
+    CHECK(aligned_report.aligned_candidates > 0);
+    test::check_on_t0(model, aligned_set, 1e-9 * bbox_diagonal(model.mesh));
+    test::check_curves_and_corners(model, aligned_set);
+    test::check_exclusion(model, cross, size, aligned_set, PointOptions().alpha);
   }
   WARN(models.size() << " dev models: " << points << " points in " << seconds << " s (" << points / seconds
                      << " points/s wall clock), " << double(walk_triangles) / candidates << " triangles per walk");

@@ -9,6 +9,7 @@
 #include "points/points.hpp"
 #include "remesh/remesh.hpp"
 #include "points_checks.hpp"
+#include "remesh/remesh_checks.hpp"
 
 using namespace lq;
 using lq::test::classified;
@@ -35,14 +36,16 @@ void check_square_grid(int cells, double h, int per_side) {
   const CrossField cross = compute_cross_field(model);
   const SizeField size = uniform(model, h);
   PointReport report;
-  PointOptions relaxed;  // the relaxation must leave a perfect grid as it is
+  PointOptions relaxed;  // the relaxation and the row alignment must leave a perfect grid as it is
   relaxed.relax_iterations = 4;
+  relaxed.row_alignment = 0.2;
   const PointSet set = generate_points(model, cross, size, relaxed, &report);
   CHECK(report.corner_points == 4);
   CHECK(report.curve_points == 4 * (per_side - 1));
   CHECK(report.surface_points == (per_side - 1) * (per_side - 1));
   CHECK(set.num_curve_points == 4 * per_side);
   CHECK(report.relax_moves == 0);  // every point already at lattice offsets from its neighbours
+  CHECK(report.aligned_candidates == 0);  // every candidate already on the row beside it
   CHECK(set.points.size() == static_cast<std::size_t>((per_side + 1) * (per_side + 1)));
   int complete = 0, interior = 0, grid_edges = 0, same_label = 0;
   for (const GeneratedPoint& p : set.points) {
@@ -205,6 +208,40 @@ TEST_CASE("relaxation: more points at lattice offsets where fronts meet, exclusi
   }
 }
 
+TEST_CASE("row alignment: more points at lattice offsets where the field turns, exclusion kept", "[points]") {
+  const Case cases[] = {
+      {"sphere", shapes::sphere(1, 8), 0.15},
+      {"torus", shapes::torus(2, 0.7, 32, 12), 0.2},
+      {"disk", shapes::disk(8), 0.1},
+  };
+  for (const Case& c : cases) {
+    INFO(c.name);
+    const Model model = classified(c.soup);
+    const CrossField cross = compute_cross_field(model);
+    SizeOptions size_options;
+    size_options.size = c.h;
+    const SizeField size = compute_size_field(model, size_options);
+    PointOptions aligned;
+    aligned.row_alignment = 0.2;
+    PointReport off_report, on_report;
+    const PointSet off = generate_points(model, cross, size, {}, &off_report);
+    const PointSet on = generate_points(model, cross, size, aligned, &on_report);
+    CHECK(off_report.aligned_candidates == 0);
+    CHECK(on_report.aligned_candidates > 0);
+    // T1 of the aligned points has more right-angled triangles (sphere 62.4 ->
+    // 63.8%, torus 61.5 -> 64.3%, disk 80.8 -> 88.8%).
+    Model t1_off = model, t1_on = model;
+    remesh_to_points(t1_off, off);
+    remesh_to_points(t1_on, on);
+    const double right_off = remesh_test::right_angled_fraction(t1_off.mesh);
+    const double right_on = remesh_test::right_angled_fraction(t1_on.mesh);
+    CHECK(right_on > right_off);
+    test::check_on_t0(model, on, 1e-12 * bbox_diagonal(model.mesh));
+    test::check_curves_and_corners(model, on);
+    CHECK(test::check_exclusion(model, cross, size, on, PointOptions().alpha) > 0);
+  }
+}
+
 TEST_CASE("two_boxes: the shared square's curves are sampled once for all three sheets", "[points]") {
   const Model model = classified(shapes::two_boxes(4));
   const CrossField cross = compute_cross_field(model);
@@ -252,6 +289,11 @@ TEST_CASE("point records: malformed lines are input errors", "[points]") {
   PointOptions negative;
   negative.relax_iterations = -1;
   CHECK_THROWS_AS(generate_points(model, cross, uniform(model, 0.25), negative), InputError);
+  for (double row_alignment : {-0.1, 0.6}) {
+    PointOptions out_of_range;
+    out_of_range.row_alignment = row_alignment;
+    CHECK_THROWS_AS(generate_points(model, cross, uniform(model, 0.25), out_of_range), InputError);
+  }
 }
 
 TEST_CASE("cross_at takes barycentric coordinates in circulator order", "[points]") {
