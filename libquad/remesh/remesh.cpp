@@ -47,6 +47,18 @@ double delaunay_excess(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
   return angle_at(c, a, b) + angle_at(d, b, a) - M_PI;
 }
 
+// Whether edge (a, b) is Delaunay by a clear margin, without the angles:
+// the opposite angles sum below 180 degrees exactly when the sine of their
+// sum is positive (it is |u1 x v1| (u2 . v2) + (u1 . v1) |u2 x v2| over the
+// lengths). Most edges are; the others take delaunay_excess.
+bool clearly_delaunay(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  constexpr double kMargin = 1e-9;  // of the sine: far above its rounding
+  const Vec3 u1 = a - c, v1 = b - c, u2 = b - d, v2 = a - d;
+  const double sine = (u1 % v1).norm() * (u2 | v2) + (u1 | v1) * (u2 % v2).norm();
+  if (!(sine > 0)) return false;
+  return sine * sine > kMargin * kMargin * u1.sqrnorm() * v1.sqrnorm() * u2.sqrnorm() * v2.sqrnorm();
+}
+
 // A swap is made only for at least this gain (radians or pairing cost): no
 // swaps back and forth over rounding.
 constexpr double kMinSwapGain = 1e-6;
@@ -791,7 +803,8 @@ class Remesher {
     check.min_quality = 0;
     return swap_while(check, [this](EdgeHandle e) {
       const auto q = swap_quad(e);
-      return delaunay_excess(mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3]));
+      const Vec3 &a = mesh_.point(q[0]), &b = mesh_.point(q[1]), &c = mesh_.point(q[2]), &d = mesh_.point(q[3]);
+      return clearly_delaunay(a, b, c, d) ? 0.0 : delaunay_excess(a, b, c, d);
     });
   }
 
