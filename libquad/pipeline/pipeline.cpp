@@ -162,12 +162,13 @@ QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats
     stats.singularities = static_cast<int>(fields.cross.singularities().size());
     stats.time.push_back({"field", watch.lap()});
 
-    model = handoff(model);
+    // The field and point stages only append records: the mesh stays the one
+    // the last handoff read back, which a pipe would carry unchanged (reading
+    // back a model that was itself read back gives it again).
     starts("points", 0.1);
     const PointSet points = points_stage(model, fields, options.points, &stats.points);
     stats.time.push_back({"points", watch.lap()});
 
-    model = handoff(model);
     starts("remesh", 0.2);
     stats.remesh = remesh_stage(model, points, options.remesh);
     stats.time.push_back({"remesh", watch.lap()});
