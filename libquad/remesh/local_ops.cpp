@@ -366,9 +366,10 @@ bool swap_ok(const Model& model, EdgeHandle e, const SwapCheck& check, const Ref
   }
   if (!fit) return true;
   const VertexHandle va = mesh.from_vertex_handle(h), vb = mesh.to_vertex_handle(h);
-  LocalChange change;
-  change.before = {fh, fg};
-  change.after = {{{a, d, c}, {va, vd, vc}}, {{d, b, c}, {vd, vb, vc}}};
+  thread_local LocalChange change;  // kept for its capacity: most swap tests reach the fit
+  change.before.assign({fh, fg});
+  change.after.assign({{{a, d, c}, {va, vd, vc}}, {{d, b, c}, {vd, vb, vc}}});
+  change.removed = VertexHandle();
   return fit(change);
 }
 

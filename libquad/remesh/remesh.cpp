@@ -395,22 +395,22 @@ class Remesher {
     }
   }
 
-  // The witnesses the faces hold, taken from them.
-  std::vector<int> take_witnesses(const std::vector<FaceHandle>& faces) {
+  // The witnesses the faces hold, taken from them into `moving`.
+  void take_witnesses(const std::vector<FaceHandle>& faces, std::vector<int>& moving) {
     face_witnesses_.resize(mesh_.n_faces());
-    std::vector<int> moving;
+    moving.clear();
     for (FaceHandle f : faces) {
       std::vector<int>& held = face_witnesses_[f.idx()];
       moving.insert(moving.end(), held.begin(), held.end());
       held.clear();
     }
-    return moving;
   }
 
   // Collapses the original v away (every copy) when a collapse fits; its
   // position becomes a witness.
   bool collapse(VertexHandle v) {
-    std::vector<FaceHandle> fan;
+    std::vector<FaceHandle>& fan = faces_;
+    fan.clear();
     std::vector<Vec3> removed;
     model_.for_each_copy(v, [&](VertexHandle c) {
       for (auto f : mesh_.vf_range(c)) fan.push_back(f);
@@ -420,7 +420,8 @@ class Remesher {
     if (!collapse_vertex(model_, v, collapse_, reference_, fit_)) return false;
     for (FaceHandle f : fan)
       if (!mesh_.status(f).deleted()) mesh_.property(flat_on_t0_, f) = flat;
-    std::vector<int> moving = take_witnesses(fan);
+    std::vector<int>& moving = moving_;
+    take_witnesses(fan, moving);
     for (const Vec3& x : removed) {
       moving.push_back(static_cast<int>(witnesses_.size()));
       witnesses_.push_back(x);
@@ -431,9 +432,10 @@ class Remesher {
 
   // Swaps e (checked by the caller) and hands its faces' witnesses on.
   void swap(EdgeHandle e) {
-    const std::vector<FaceHandle> pair = {mesh_.face_handle(mesh_.halfedge_handle(e, 0)),
-                                          mesh_.face_handle(mesh_.halfedge_handle(e, 1))};
-    const std::vector<int> moving = take_witnesses(pair);
+    std::vector<FaceHandle>& pair = faces_;
+    pair.assign({mesh_.face_handle(mesh_.halfedge_handle(e, 0)), mesh_.face_handle(mesh_.halfedge_handle(e, 1))});
+    std::vector<int>& moving = moving_;
+    take_witnesses(pair, moving);
     const bool flat = in_flat_t0(pair, VertexHandle());
     mesh_.flip(e);
     for (FaceHandle f : pair) mesh_.property(flat_on_t0_, f) = flat;
@@ -877,6 +879,10 @@ class Remesher {
   std::vector<T0Edge> t0_edges_;
   std::vector<Vec3> witnesses_;                  // positions of the removed originals
   std::vector<std::vector<int>> face_witnesses_;  // per face: the witnesses it holds
+  // Scratch of swap and collapse, kept for the capacity: the faces they
+  // replace and the witnesses they hand on.
+  std::vector<FaceHandle> faces_;
+  std::vector<int> moving_;
   ReferenceNormal reference_;
   ChangeFit fit_;
   double cos_fit_ = 0;
