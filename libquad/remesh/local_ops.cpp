@@ -101,12 +101,20 @@ bool collapse_shape_ok(const Model& model, HalfedgeHandle h, const CollapseOptio
   return options.max_distance <= 0 || distance2 <= options.max_distance * options.max_distance;
 }
 
+// The changed triangles of one sheet of a candidate, kept from its shape test.
+struct ChangedSpan {
+  const ChangedFace* first;
+  const ChangedFace* last;
+  const ChangedFace* begin() const { return first; }
+  const ChangedFace* end() const { return last; }
+};
+
 // The rest of the test, for a candidate whose shape test gave `changed`:
 // OpenMesh's link test (it costs more than the shape test, and most candidates
 // fail that or lose to a better one), no fold, and the fit. `change` is
 // scratch space for the fit.
 bool collapse_rest_ok(const Model& model, HalfedgeHandle h, const CollapseOptions& options, const ChangeFit& fit,
-                      const std::vector<ChangedFace>& changed, LocalChange& change) {
+                      ChangedSpan changed, LocalChange& change) {
   const TriMesh& mesh = model.mesh;
   const VertexHandle v0 = mesh.from_vertex_handle(h);
   const FaceHandle removed[2] = {mesh.face_handle(h), mesh.face_handle(mesh.opposite_halfedge_handle(h))};
@@ -280,59 +288,75 @@ bool collapse_vertex(Model& model, VertexHandle v, const CollapseOptions& option
   const VertexRole role = vertex_role(model, v);
   if (role == VertexRole::fixed) return false;
 
-  // Candidates: one halfedge per sheet, all towards the same model vertex.
-  std::vector<std::vector<HalfedgeHandle>> candidates;
+  // Candidates: one halfedge per sheet, all towards the same model vertex;
+  // candidate i is sheets[first[i]] .. sheets[first[i + 1] - 1]. The scratch
+  // is kept between calls for its capacity (collapses are tried again and again).
+  thread_local std::vector<HalfedgeHandle> sheets;
+  thread_local std::vector<std::size_t> first;
+  sheets.clear();
+  first.assign(1, 0);
   if (role == VertexRole::surface) {
-    for (auto h : mesh.voh_range(v)) candidates.push_back({h});
+    for (auto h : mesh.voh_range(v)) {
+      sheets.push_back(h);
+      first.push_back(sheets.size());
+    }
   } else {
     for (auto h : mesh.voh_range(v)) {
       if (!is_feature(model, h)) continue;
       const int target = model.model_vertex(h.to());
-      std::vector<HalfedgeHandle> sheets;
       bool complete = true;
       model.for_each_copy(v, [&](VertexHandle c) {
         const HalfedgeHandle k = c == v ? HalfedgeHandle(h) : feature_halfedge_to(model, c, target);
         if (k.is_valid()) sheets.push_back(k);
         else complete = false;
       });
-      if (complete) candidates.push_back(std::move(sheets));
+      if (!complete) sheets.resize(first.back());
+      else first.push_back(sheets.size());
     }
   }
+  const std::size_t candidates = first.size() - 1;
 
   // The cheap test first for every candidate, then the rest, best shape first:
   // the first that passes is the one with the best worst triangle (the first
   // of equals), and the costly tests run for no candidate that would lose.
-  std::vector<ChangedFace> changed;
-  std::vector<std::pair<double, std::size_t>> order;  // (worst shape over the sheets, candidate)
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
+  // The changed triangles of every sheet that passed are kept (sheet j's in
+  // kept[kept_range[j].first, .second)) for the rest of its test.
+  thread_local std::vector<ChangedFace> changed, kept;
+  thread_local std::vector<std::pair<std::size_t, std::size_t>> kept_range;
+  thread_local std::vector<std::pair<double, std::size_t>> order;  // (worst shape over the sheets, candidate)
+  kept.clear();
+  kept_range.assign(sheets.size(), {0, 0});
+  order.clear();
+  for (std::size_t i = 0; i < candidates; ++i) {
     double worst = 1;
     bool ok = true;
-    for (HalfedgeHandle h : candidates[i]) {
+    for (std::size_t j = first[i]; j < first[i + 1]; ++j) {
       double q = 0;
-      ok = collapse_shape_ok(model, h, options, reference, changed, q);
+      ok = collapse_shape_ok(model, sheets[j], options, reference, changed, q);
       if (!ok) break;
       worst = std::min(worst, q);
+      kept_range[j] = {kept.size(), kept.size() + changed.size()};
+      kept.insert(kept.end(), changed.begin(), changed.end());
     }
     if (ok) order.push_back({worst, i});
   }
-  std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-  std::size_t best = candidates.size();
-  LocalChange change;
+  // Equal shapes in candidate order, as a stable sort would leave them (std::sort allocates nothing).
+  std::sort(order.begin(), order.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
+  std::size_t best = candidates;
+  thread_local LocalChange change;
   for (const auto& [worst, i] : order) {
     bool ok = true;
-    for (HalfedgeHandle h : candidates[i]) {
-      double q = 0;
-      ok = collapse_shape_ok(model, h, options, reference, changed, q) &&
-           collapse_rest_ok(model, h, options, fit, changed, change);
-      if (!ok) break;
-    }
+    for (std::size_t j = first[i]; j < first[i + 1] && ok; ++j)
+      ok = collapse_rest_ok(model, sheets[j], options, fit,
+                            {kept.data() + kept_range[j].first, kept.data() + kept_range[j].second}, change);
     if (ok) {
       best = i;
       break;
     }
   }
-  if (best == candidates.size()) return false;
-  for (HalfedgeHandle h : candidates[best]) collapse_keeping_curves(model, h);
+  if (best == candidates) return false;
+  for (std::size_t j = first[best]; j < first[best + 1]; ++j) collapse_keeping_curves(model, sheets[j]);
   return true;
 }
 
