@@ -9,9 +9,7 @@ int main(int argc, char** argv) {
     lq::cli::CommandLine cmd("quad-classify", "[IN] [-o OUT] [options]", lq::cli::common_flags());
     if (!cmd.parse(argc, argv)) return 0;
     lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());
-    lq::ClassifyOptions options;
-    options.angle = cmd.number("--angle", options.angle);
-    const lq::ClassifyReport report = lq::classify_stage(model, options);
+    const lq::ClassifyReport report = lq::classify_stage(model, lq::cli::classify_options(cmd));
     if (cmd.has("-v"))
       std::cerr << "quad-classify: " << report.surfaces << " surfaces, " << report.curves << " curves, "
                 << report.corners << " corners, " << report.nonmanifold_edges << " non-manifold edges\n";

@@ -183,6 +183,39 @@ bool input_surfaces(const Model& model, std::vector<int>& face_surface, std::vec
   return true;
 }
 
+// Creases that separate no two surfaces and are not clearly sharp are the
+// facets of a coarsely sampled curved region (a scan's bumps, spot's horns,
+// the sides of t13's coarse cylinders), not edges of the shape: a curve there
+// only pins the quads to an arbitrary line. Each chain of such edges (edges
+// joined at their vertices) is dropped when its length-weighted mean dihedral
+// angle is below min_angle. crease_angle: per model edge, its dihedral angle
+// in degrees when it is a crease found by the angle alone, else negative.
+void drop_soft_inner_creases(const ModelEdges& edges, const Rows& surfaces_of, const std::vector<double>& crease_angle,
+                                const std::vector<double>& length, double min_angle, int num_vertices,
+                                std::vector<char>& feature) {
+  std::vector<char> dangling(edges.size(), 0);
+  for (int e = 0; e < edges.size(); ++e) dangling[e] = feature[e] && crease_angle[e] >= 0 && surfaces_of.size(e) == 1;
+  const Rows incident = incident_edges(num_vertices, edges, dangling);
+  std::vector<char> seen(edges.size(), 0);
+  std::vector<int> chain;
+  for (int start = 0; start < edges.size(); ++start) {
+    if (!dangling[start] || seen[start]) continue;
+    chain.assign(1, start);
+    seen[start] = 1;
+    double angle_length = 0, total_length = 0;
+    for (std::size_t i = 0; i < chain.size(); ++i) {
+      const int e = chain[i];
+      angle_length += crease_angle[e] * length[e];
+      total_length += length[e];
+      for (int v : edges.ends[e])
+        for (const int* f = incident.begin(v); f != incident.end(v); ++f)
+          if (!seen[*f]) seen[*f] = 1, chain.push_back(*f);
+    }
+    if (total_length > 0 && angle_length < min_angle * total_length)
+      for (int e : chain) feature[e] = 0;
+  }
+}
+
 // Edge-connected regions across interior mesh edges that are not features,
 // numbered in order of their lowest face index.
 int flood_fill_surfaces(const Model& model, const ModelEdges& edges, const std::vector<char>& feature,
@@ -281,11 +314,20 @@ ClassifyReport classify(Model& model, const ClassifyOptions& options) {
   // Tags with curves (CAD) give the creases; tags without any say nothing about them.
   const std::vector<Vec3> normals = face_normals(mesh);
   const bool detect = !report.input_surfaces || options.detect_angle_features_in_tagged_surfaces || !has_input_curves;
+  std::vector<double> crease_angle(edges.size(), -1.0), length(edges.size(), 0.0);
   if (detect) {
     const double cos_angle = std::cos(options.angle * M_PI / 180.0);
-    for (auto e : mesh.edges())
-      if (!e.deleted() && !mesh.is_boundary(e) && is_sharp(mesh, normals, e, cos_angle))
-        feature[edges.of_mesh_edge[e.idx()]] = 1;
+    for (auto e : mesh.edges()) {
+      if (e.deleted() || mesh.is_boundary(e) || !is_sharp(mesh, normals, e, cos_angle)) continue;
+      const int id = edges.of_mesh_edge[e.idx()];
+      if (!feature[id]) {
+        const Vec3& n0 = normals[e.h0().face().idx()];
+        const Vec3& n1 = normals[e.h1().face().idx()];
+        crease_angle[id] = std::atan2((n0 % n1).norm(), n0 | n1) * 180.0 / M_PI;
+        length[id] = mesh.calc_edge_length(e);
+      }
+      feature[id] = 1;
+    }
   }
   if (!report.input_surfaces) {
     num_surfaces = flood_fill_surfaces(model, edges, feature, face_surface);
@@ -308,6 +350,9 @@ ClassifyReport classify(Model& model, const ClassifyOptions& options) {
   }
   // Surface boundaries; after a flood fill only seams can separate surfaces, and they already are features.
   const Rows surfaces_of = edge_surfaces(model, edges, face_surface);
+  if (detect && options.inner_crease_angle > options.angle)
+    drop_soft_inner_creases(edges, surfaces_of, crease_angle, length, options.inner_crease_angle, num_vertices,
+                               feature);
   for (int e = 0; e < edges.size(); ++e)
     if (surfaces_of.size(e) > 1) feature[e] = 1;
 

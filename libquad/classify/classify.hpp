@@ -16,6 +16,13 @@ struct ClassifyOptions {
   // where surfaces are, not where creases are: they always get dihedral features.
   // Creases found inside a tag split it into regions, as in an untagged mesh.
   bool detect_angle_features_in_tagged_surfaces = false;
+  // A chain of angle creases inside one surface (separating no two surfaces)
+  // stays a curve only when its length-weighted mean dihedral angle reaches
+  // this (degrees): softer ones are the facets of a coarsely sampled curved
+  // region. At most `angle` (the default): every crease stays. 60 frees the
+  // organic models (spot: 38 curves -> 3, sj_min 0.070 -> 0.269) but lets the
+  // quads cut the facets of coarse CAD cylinders (docs/algorithms/classify.md).
+  double inner_crease_angle = 0.0;
   // A vertex off every curve is a corner when it is the tip of a cone: its
   // angle defect (360 degrees minus the angles of its faces) exceeds
   // cone_defect and it lies farther than cone_height_rel times the bounding-box

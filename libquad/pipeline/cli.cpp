@@ -81,6 +81,7 @@ std::vector<Flag> common_flags() {
   return {
       {"-o", "OUT", "output file (default -: OBJ on stdout)"},
       {"--angle", "DEG", "feature dihedral angle threshold (default 40)"},
+      {"--inner-crease-angle", "DEG", "a crease inside a surface stays a curve only if its mean dihedral angle reaches DEG (default 0: all do)"},
       {"--weld-tol", "D", "weld points closer than D (default 0: exact duplicates)"},
       {"--stats", "FILE", "write the stats JSON to FILE"},
       {"-q", "", "quiet: no warnings and no progress line on stderr"},
@@ -103,6 +104,7 @@ ModelT<Mesh> read_input(const CommandLine& cmd, const std::string& path) {
 ClassifyOptions classify_options(const CommandLine& cmd) {
   ClassifyOptions options;
   options.angle = cmd.number("--angle", options.angle);
+  options.inner_crease_angle = cmd.number("--inner-crease-angle", options.inner_crease_angle);
   return options;
 }
 

@@ -215,6 +215,66 @@ TEST_CASE("one material over a step of sliver faces: both creases are curves", "
   check_corners_consistent(model);
 }
 
+// A ridge that fades out inside its surface: z = s(x) (1 - |y|) over
+// [0, 3] x [-1, 1], s = slope (1 - x / 2)^2 up to x = 2, flat beyond (no crease
+// across x). Its crease runs from the boundary at x = 0 into the surface until
+// its dihedral angle drops below 40 degrees: the two slopes meet again beyond
+// its end, so it separates no two surfaces.
+MeshSoup fading_ridge(double slope) {
+  const int nx = 30, ny = 8;
+  MeshSoup soup;
+  for (int i = 0; i <= nx; ++i)
+    for (int j = 0; j <= ny; ++j) {
+      const double x = 3.0 * i / nx, y = -1 + 2.0 * j / ny, fade = std::max(0.0, 1 - x / 2);
+      soup.points.push_back(Vec3(x, y, slope * fade * fade * (1 - std::abs(y))));
+    }
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) {
+      const int a = i * (ny + 1) + j, b = a + ny + 1;
+      soup.add_face({a, b, b + 1});
+      soup.add_face({a, b + 1, a + 1});
+    }
+  return soup;
+}
+
+TEST_CASE("a crease inside its surface stays a curve only when it is sharp on average", "[classify]") {
+  auto ridge_curves = [](const Model& model) {
+    int ridge = 0;  // curves off the boundary
+    for (const Curve& c : model.curves) {
+      bool inside = true;
+      for (auto e : model.mesh.edges())
+        if (model.curve(e) == &c - model.curves.data()) inside = inside && !model.mesh.is_boundary(e);
+      ridge += inside;
+    }
+    return ridge;
+  };
+  SECTION("soft (dihedral 68 degrees at the boundary, 55 on average): dropped") {
+    ClassifyOptions options;
+    options.inner_crease_angle = 60;
+    Model model = build(fading_ridge(1.1));
+    const ClassifyReport r = classify(model, options);
+    CHECK(r.surfaces == 1);
+    CHECK(ridge_curves(model) == 0);
+    CHECK(r.curves == 5);  // the boundary, between its 4 turns and its kink where the ridge meets it
+    CHECK(r.corners == 5);
+    Model kept = build(fading_ridge(1.1));  // by default every crease stays
+    const ClassifyReport k = classify(kept);
+    CHECK(ridge_curves(kept) == 1);
+    CHECK(k.corners == 6);  // and the ridge's inner end
+    check_corners_consistent(kept);
+  }
+  SECTION("sharp (82 degrees at the boundary, 64 on average): kept") {
+    ClassifyOptions options;
+    options.inner_crease_angle = 60;
+    Model model = build(fading_ridge(3.0));
+    const ClassifyReport r = classify(model, options);
+    CHECK(r.surfaces == 1);
+    CHECK(ridge_curves(model) == 1);
+    CHECK(r.corners == 6);
+    check_corners_consistent(model);
+  }
+}
+
 TEST_CASE("a cone tip off every curve is a corner", "[classify]") {
   auto apex_is_the_corner = [](const Model& model) {
     for (auto v : model.mesh.vertices())
