@@ -43,8 +43,7 @@ std::string cloud_ply(const lq::PointSet& set) {
 int main(int argc, char** argv) {
   return lq::cli::run("quad-points", [&] {
     std::vector<lq::cli::Flag> flags = lq::cli::common_and_size_field_flags();
-    flags.push_back({"--alpha", "A", "exclusion: no two points closer than A h in the cross frame (default 0.75)"});
-    flags.push_back({"--relax", "N", "relaxation sweeps of the surface points in their cross frame (default 0)"});
+    for (const lq::cli::Flag& f : lq::cli::point_flags()) flags.push_back(f);
     flags.push_back({"--cloud", "FILE.ply", "write the points as a PLY point cloud, labels as two colours"});
     lq::cli::CommandLine cmd("quad-points", "[IN] [-o OUT] [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;
@@ -67,9 +66,7 @@ int main(int argc, char** argv) {
                     : lq::field_stage(model, lq::size_options(cmd, model));
     const double t_field = clock.lap();
 
-    lq::PointOptions options;
-    options.alpha = cmd.number("--alpha", options.alpha);
-    options.relax_iterations = cmd.integer("--relax", options.relax_iterations);
+    const lq::PointOptions options = lq::cli::point_options(cmd);
     lq::PointReport report;
     clock.lap();
     const lq::PointSet points = lq::points_stage(model, fields, options, &report);

@@ -11,8 +11,7 @@ int main(int argc, char** argv) {
   return lq::cli::run("quadmesh", [&] {
     std::vector<lq::cli::Flag> flags = lq::cli::common_and_size_field_flags();
     flags.push_back({"--method", "M", "frontal (default: field, points, remesh, pair) or direct (pair T0 refined uniformly)"});
-    flags.push_back({"--alpha", "A", "exclusion square of a point: A times h (default 0.75)"});
-    flags.push_back({"--relax", "N", "relaxation sweeps of the surface points in their cross frame (default 0)"});
+    for (const lq::cli::Flag& f : lq::cli::point_flags()) flags.push_back(f);
     flags.push_back({"--seed", "S", "seed of the random labels (default 1)"});
     for (const lq::cli::Flag& f : lq::cli::optimize_flags()) flags.push_back(f);
     lq::cli::CommandLine cmd("quadmesh", "IN -o OUT [options]", flags);
@@ -24,8 +23,7 @@ int main(int argc, char** argv) {
     if (method != "frontal" && method != "direct") throw lq::cli::UsageError("--method: frontal or direct, not " + method);
     options.method = method == "direct" ? lq::Method::direct : lq::Method::frontal;
     options.classify = lq::cli::classify_options(cmd);
-    options.points.alpha = cmd.number("--alpha", options.points.alpha);
-    options.points.relax_iterations = cmd.integer("--relax", options.points.relax_iterations);
+    options.points = lq::cli::point_options(cmd);
     options.pair.seed = static_cast<unsigned>(cmd.integer("--seed", static_cast<int>(options.pair.seed)));
     const lq::cli::OptimizeOptions optimize = lq::cli::optimize_options(cmd);
     options.smooth = optimize.smooth;

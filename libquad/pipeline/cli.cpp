@@ -118,6 +118,22 @@ std::vector<Flag> optimize_flags() {
   };
 }
 
+std::vector<Flag> point_flags() {
+  return {
+      {"--alpha", "A", "exclusion: no two points closer than A h in the cross frame (default 0.75)"},
+      {"--relax", "N", "relaxation sweeps of the surface points in their cross frame (default 0)"},
+      {"--row-alignment", "R", "a candidate beside a row moves onto it, by at most R h (default 0: off; 0.2 measured best)"},
+  };
+}
+
+PointOptions point_options(const CommandLine& cmd) {
+  PointOptions options;
+  options.alpha = cmd.number("--alpha", options.alpha);
+  options.relax_iterations = cmd.integer("--relax", options.relax_iterations);
+  options.row_alignment = cmd.number("--row-alignment", options.row_alignment);
+  return options;
+}
+
 OptimizeOptions optimize_options(const CommandLine& cmd) {
   OptimizeOptions options;
   const int level = cmd.integer("--optimize", 1);

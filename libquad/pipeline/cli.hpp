@@ -14,6 +14,7 @@
 #include "core/stopwatch.hpp"
 #include "optimize/regularize.hpp"
 #include "optimize/smooth.hpp"
+#include "points/points.hpp"
 
 namespace lq::cli {
 
@@ -66,6 +67,11 @@ ModelT<Mesh> read_input(const CommandLine& cmd, const std::string& path);
 
 // The classification of the common flags (--angle).
 ClassifyOptions classify_options(const CommandLine& cmd);
+
+// The point flags of quadmesh and quad-points: --alpha A, --relax N,
+// --row-alignment R (PointOptions).
+std::vector<Flag> point_flags();
+PointOptions point_options(const CommandLine& cmd);
 
 // The optimisation flags of quadmesh and quad-smooth: --optimize L (0 none,
 // 1 fast, 2 thorough) and --iterations N (smoothing passes; overrides L's).
