@@ -1,5 +1,6 @@
 #include "optimize/projection.hpp"
 
+#include <algorithm>
 #include <vector>
 
 #include "core/error.hpp"
@@ -65,6 +66,17 @@ Vec3 closest(const std::map<int, TriangleTree>& trees, int id, const char* what,
 
 Vec3 T0Projector::onto_surface(const Vec3& p, int surface, int& hint) const {
   return closest(trees_->surfaces, surface, "surface", p, hint);
+}
+
+double T0Projector::quad_offset(const std::array<Vec3, 4>& corners, int surface, int& hint) const {
+  double offset = 0;
+  auto sample = [&](const Vec3& p) { offset = std::max(offset, (onto_surface(p, surface, hint) - p).norm()); };
+  for (int k = 0; k < 2; ++k) {
+    sample(0.5 * (corners[k] + corners[k + 2]));
+    sample((corners[k] + corners[k + 1] + corners[k + 2]) / 3);
+    sample((corners[k] + corners[k + 2] + corners[(k + 3) % 4]) / 3);
+  }
+  return offset;
 }
 
 Vec3 T0Projector::onto_curve(const Vec3& p, int curve, int& hint) const {

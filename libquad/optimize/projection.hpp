@@ -4,6 +4,7 @@
 // Internal to the optimize stage.
 #pragma once
 
+#include <array>
 #include <map>
 #include <memory>
 
@@ -29,6 +30,12 @@ class T0Projector {
   Vec3 onto_surface(const Vec3& p, int surface, int& hint) const;
   // Closest point of p on the feature edges of `curve`; `hint` is a t0 edge index.
   Vec3 onto_curve(const Vec3& p, int curve, int& hint) const;
+  // The largest distance to `surface` of samples of a quad: the midpoints of
+  // its diagonals and the centroids of the triangles of both its splits (a
+  // writer may split it either way). On a curved T0 a chord lies farthest
+  // from it there, not at the quad's centroid, most of all on a twisted quad.
+  // `hint` as in onto_surface.
+  double quad_offset(const std::array<Vec3, 4>& corners, int surface, int& hint) const;
   // Unit normal of a t0 triangle, in t0's orientation.
   Vec3 triangle_normal(int triangle) const;
 

@@ -229,7 +229,11 @@ class Regularizer {
         std::swap(t.now, t.before);
       } else {
         t.before = t.now;
-        t.now.offset = (projector_.onto_surface(c, surface, t.triangle) - c).norm();
+        projector_.onto_surface(c, surface, t.triangle);
+        const Quad q = quad(f);
+        int hint = t.triangle;
+        t.now.offset = projector_.quad_offset({mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3])},
+                                              surface, hint);
         t.now.known = true;
         t.now.centroid = c;
         t.now.normal = projector_.triangle_normal(t.triangle);
@@ -285,7 +289,7 @@ class Regularizer {
     const Quad q = quad(f);
     return scaled_jacobian(mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3]));
   }
-  // The minimum sj of some faces and the largest distance of their centroids to T0.
+  // The minimum sj of some faces and their largest distance to T0 (quad_offset).
   struct RegionQuality {
     double min_sj = std::numeric_limits<double>::max();
     double offset = 0;
@@ -311,7 +315,8 @@ class Regularizer {
     struct Entry {
       bool known = false;
       Vec3 centroid, normal;
-      double offset = 0;  // distance of the centroid to T0
+      double offset = 0;  // distance of the quad to T0 (quad_offset: its corners
+                          // moved when its centroid did, up to exact coincidence)
       bool at(const Vec3& c) const { return known && centroid == c; }
     };
     int triangle = -1;
@@ -575,7 +580,7 @@ void Regularizer::undo(Edit& edit) {
 
 // Relaxes the free vertices of the region (touched and their neighbours) and
 // keeps the edit when the region is unfolded, its minimum sj is at least
-// min(before, floor_) and its quads' centroids stay within the allowance of
+// min(before, floor_) and its quads (their samples) stay within the allowance of
 // T0 or no farther than before. Only the last relaxation projects onto T0 (the
 // moves are a fraction of an edge: the region stays near it in between), and
 // the plain sj of the region's quads is checked before the fold and offset

@@ -13,9 +13,10 @@ struct RegularizeOptions {
                               // this only when the region's minimum sj does not drop
   bool keep_min = true;       // the floor rises to the mesh's minimum sj at the start when that
                               // is higher: the global minimum never drops
-  double offset_rel = 5e-4;   // a region's quad centroids may end this far from T0 (times T0's
-                              // bounding-box diagonal: a quarter of the 0.2% distance bar), or
-                              // no farther than before: no quad cuts across a fillet
+  double offset_rel = 1.5e-3;  // a region's quads may end this far from T0 (their samples,
+                               // T0Projector::quad_offset; times T0's bounding-box diagonal:
+                               // 3/4 of the 0.2% distance bar, as the smoothing's fit), or no
+                               // farther than before: no quad cuts across a fillet
   int relax_iterations = 2;   // centre-of-neighbours moves of the region's free surface
                               // vertices (projected onto T0) after each operation
   int max_candidates = 8;     // tries (single operations, then lookahead pairs) per irregular

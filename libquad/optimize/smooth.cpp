@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "optimize/projection.hpp"
+#include "quality/triangle_tree.hpp"
 
 namespace lq {
 namespace {
@@ -61,6 +62,7 @@ class Smoother {
       : quads_(quads), mesh_(quads.mesh), projector_(t0), options_(options), report_(report) {
     offset_allowance_ = options.fix_offset_rel * bbox_diagonal(t0.mesh);
     closeness_ = options.max_offset_rel * bbox_diagonal(t0.mesh);
+    fit_allowance_ = options.fit_offset_rel * bbox_diagonal(t0.mesh);
     for (auto f : mesh_.faces())
       if (mesh_.valence(f) != 4)
         throw InputError("smooth: face " + std::to_string(f.idx()) + " has " +
@@ -89,6 +91,7 @@ class Smoother {
   void split_low_quads();
   void jump_out_of_tangles(bool low = false);
   void collapse_low_quads(bool last);
+  void fit_far_quads(const Model& t0);
 
   // Positions and projection hints, to revert a whole pass.
   struct Snapshot {
@@ -301,6 +304,70 @@ class Smoother {
     const Vec3 c = centroid(f);
     return (projector_.onto_surface(c, surface, hint) - c).norm();
   }
+  // How far the faces are from T0, both ways: the largest distance of their
+  // samples to T0 (T0Projector::quad_offset) and of the T0 witnesses they
+  // hold to the nearest of them. Stops early once above `limit`.
+  double far_offset(const std::vector<FaceHandle>& faces,
+                    double limit = std::numeric_limits<double>::max()) const {
+    double offset = 0;
+    for (FaceHandle f : faces) {
+      const int surface = quads_.surface(f);
+      if (projector_.has_surface(surface)) offset = std::max(offset, face_offset(f, surface));
+      if (offset > limit) return offset;
+    }
+    for (FaceHandle f : faces)
+      for (int w : held_[f.idx()]) {
+        offset = std::max(offset, nearest_quad(witnesses_[w], faces).second);
+        if (offset > limit) return offset;
+      }
+    return offset;
+  }
+  // The distance of f to `surface` of T0 (T0Projector::quad_offset).
+  double face_offset(FaceHandle f, int surface) const {
+    const Quad q = quad(f);
+    int hint = face_hints_[f.idx()];  // a trial: the face's own hint stays
+    return projector_.quad_offset({mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3])}, surface,
+                                  hint);
+  }
+  // The distance of p to quad f: the farther of its two splits' distances.
+  double quad_distance(const Vec3& p, FaceHandle f) const {
+    const Quad q = quad(f);
+    const Vec3 c[4] = {mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3])};
+    auto to = [&](int a, int b, int d) { return (closest_point_on_triangle(p, c[a], c[b], c[d]) - p).norm(); };
+    return std::max(std::min(to(0, 1, 2), to(0, 2, 3)), std::min(to(1, 2, 3), to(1, 3, 0)));
+  }
+  // The face of `faces` nearest to p, and its distance.
+  std::pair<FaceHandle, double> nearest_quad(const Vec3& p, const std::vector<FaceHandle>& faces) const {
+    std::pair<FaceHandle, double> best{FaceHandle(), std::numeric_limits<double>::max()};
+    for (FaceHandle f : faces)
+      if (const double d = quad_distance(p, f); d < best.second) best = {f, d};
+    return best;
+  }
+  // Witnesses of T0 (its vertices, where the quads cut corners off T0's
+  // bumps and tips), each held by a quad near it.
+  void hold_witnesses(const Model& t0) {
+    const TriangleTree tree(mesh_);
+    std::vector<char> seen(static_cast<std::size_t>(t0.num_model_vertices), 0);
+    held_.assign(mesh_.n_faces(), {});
+    witnesses_.clear();
+    FaceHandle hint;
+    for (auto v : t0.mesh.vertices()) {
+      if (v.deleted() || std::exchange(seen[t0.model_vertex(v)], 1)) continue;
+      const Vec3 p = t0.mesh.point(v);
+      hint = tree.closest(p, hint).face;
+      held_[hint.idx()].push_back(static_cast<int>(witnesses_.size()));
+      witnesses_.push_back(p);
+    }
+  }
+  // The witnesses that some faces hold go to the nearest of them (after a move).
+  void rehold(const std::vector<FaceHandle>& faces) {
+    std::vector<int> ids;
+    for (FaceHandle f : faces) {
+      ids.insert(ids.end(), held_[f.idx()].begin(), held_[f.idx()].end());
+      held_[f.idx()].clear();
+    }
+    for (int w : ids) held_[nearest_quad(witnesses_[w], faces).first.idx()].push_back(w);
+  }
   double local_min_sj(const std::vector<FaceHandle>& faces) {
     double sj = std::numeric_limits<double>::max();
     for (FaceHandle f : faces) sj = std::min(sj, face_sj(f));
@@ -316,6 +383,9 @@ class Smoother {
   bool try_move(VertexHandle v, const Mobility& m, const Vec3& p, const std::vector<FaceHandle>& faces,
                 const Tangle& before);
   bool optimize_vertex(VertexHandle v);
+  double mean_edge_length(VertexHandle v) const;
+  std::vector<Vec3> search_directions(VertexHandle v, const Mobility& m, const std::vector<FaceHandle>& faces) const;
+  bool fit_vertex(VertexHandle v, double floor);
   bool try_jump(const std::vector<VertexHandle>& movers);
 
   std::vector<FaceHandle> replace_faces(const std::vector<FaceHandle>& old_faces, const std::vector<Quad>& new_quads,
@@ -363,11 +433,14 @@ class Smoother {
   std::vector<Vec3> reference_;   // per face: unit reference normal, or zero
   std::vector<int> face_hints_;   // per face: t0 triangle nearest its centroid
   std::vector<double> offsets_;   // per face: distance of its centroid to T0
+  std::vector<Vec3> witnesses_;   // T0 vertices, one per model vertex (fit_far_quads)
+  std::vector<std::vector<int>> held_;  // per face: the witnesses it holds
   std::map<int, double> orientation_;  // per surface: +1 or -1
   std::vector<long> reference_tick_;   // per face: tick_ when its reference normal was computed
   std::vector<long> changed_, stuck_;  // see changed()
   double offset_allowance_ = 0;        // options_.fix_offset_rel times T0's bounding-box diagonal
   double closeness_ = 0;               // options_.max_offset_rel times T0's bounding-box diagonal
+  double fit_allowance_ = 0;           // options_.fit_offset_rel times T0's bounding-box diagonal
   long tick_ = 0;
   bool topology_changed_ = false;
 };
@@ -476,29 +549,12 @@ bool Smoother::optimize_vertex(VertexHandle v) {
   if (m.freedom == Freedom::Fixed) return false;
   const std::vector<FaceHandle> faces = faces_around(v);
   if (still_stuck(v, faces)) return false;
-  std::vector<Vec3> directions;
-  double step = 0;
-  int edges = 0;
-  for (auto w : mesh_.vv_range(v)) step += (mesh_.point(w) - mesh_.point(v)).norm(), ++edges;
-  if (edges == 0) return false;
-  const double radius = step / edges;
-  step = radius / 2;
+  const double radius = mean_edge_length(v);
+  if (radius < 0) return false;
+  double step = radius / 2;
   // Every round and repair optimises again: the bound holds from the first start.
   const Vec3 start = anchors_.emplace(v.idx(), mesh_.point(v)).first->second;
-  if (m.freedom == Freedom::Curve) {
-    for (VertexHandle w : curve_neighbours(v, m.id))
-      directions.push_back((mesh_.point(w) - mesh_.point(v)).normalize_cond());
-  } else {
-    Vec3 n(0, 0, 0);
-    for (FaceHandle f : faces) n += reference_[f.idx()];
-    if (!(n.norm() > 0)) {
-      for (FaceHandle f : faces) n += principal_normal(f);
-    }
-    n.normalize_cond();
-    const Vec3 seed = std::abs(n[0]) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
-    const Vec3 t1 = OpenMesh::cross(n, seed).normalize_cond(), t2 = OpenMesh::cross(n, t1);
-    for (int k = 0; k < 8; ++k) directions.push_back(std::cos(k * M_PI / 4) * t1 + std::sin(k * M_PI / 4) * t2);
-  }
+  const std::vector<Vec3> directions = search_directions(v, m, faces);
   Neighbourhood around = neighbourhood(v, faces);
   Tangle best = tangle_at(around, mesh_.point(v));
   double allowed = std::max(closeness_, max_offset(faces));
@@ -532,6 +588,122 @@ bool Smoother::optimize_vertex(VertexHandle v) {
   if (moved) touch(v);
   else stuck_[quads_.model_vertex(v)] = ++tick_;
   return moved;
+}
+
+// The mean length of v's edges, -1 when it has none.
+double Smoother::mean_edge_length(VertexHandle v) const {
+  double length = 0;
+  int edges = 0;
+  for (auto w : mesh_.vv_range(v)) length += (mesh_.point(w) - mesh_.point(v)).norm(), ++edges;
+  return edges == 0 ? -1 : length / edges;
+}
+
+// The steps of the compass search: on a curve towards its neighbours, on a
+// surface eight directions in the tangent plane of v's faces.
+std::vector<Vec3> Smoother::search_directions(VertexHandle v, const Mobility& m,
+                                              const std::vector<FaceHandle>& faces) const {
+  std::vector<Vec3> directions;
+  if (m.freedom == Freedom::Curve) {
+    for (VertexHandle w : curve_neighbours(v, m.id))
+      directions.push_back((mesh_.point(w) - mesh_.point(v)).normalize_cond());
+    return directions;
+  }
+  Vec3 n(0, 0, 0);
+  for (FaceHandle f : faces) n += reference_[f.idx()];
+  if (!(n.norm() > 0)) {
+    for (FaceHandle f : faces) n += principal_normal(f);
+  }
+  n.normalize_cond();
+  const Vec3 seed = std::abs(n[0]) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
+  const Vec3 t1 = OpenMesh::cross(n, seed).normalize_cond(), t2 = OpenMesh::cross(n, t1);
+  for (int k = 0; k < 8; ++k) directions.push_back(std::cos(k * M_PI / 4) * t1 + std::sin(k * M_PI / 4) * t2);
+  return directions;
+}
+
+// Brings v's quads closer to T0 (both ways, as far_offset measures) by a
+// compass search within its mean edge length: no quad may end flat or
+// inverted, nor the local minimum sj drop below both its value before and
+// `floor`. Returns whether v moved.
+bool Smoother::fit_vertex(VertexHandle v, double floor) {
+  const Mobility m = mobility(v);
+  if (m.freedom == Freedom::Fixed) return false;
+  const std::vector<FaceHandle> faces = faces_around(v);
+  const double radius = mean_edge_length(v);
+  if (!(radius > 0)) return false;
+  const Vec3 start = mesh_.point(v);
+  const std::vector<Vec3> directions = search_directions(v, m, faces);
+  Neighbourhood around = neighbourhood(v, faces);
+  const Tangle before = tangle_at(around, start);
+  auto allowed = [&](const Tangle& t) {
+    return before.min_sj <= kFlatSj ? !before.better_than(t)
+                                    : t.min_sj > kFlatSj && (t.min_sj >= before.min_sj || t.min_sj >= floor);
+  };
+  double best = far_offset(faces);
+  bool moved = false;
+  constexpr int kMaxSteps = 20;
+  double step = radius / 4;
+  const double min_step = step * 1e-2;
+  for (int iteration = 0; iteration < kMaxSteps && step > min_step && best > fit_allowance_; ++iteration) {
+    bool improved = false;
+    for (const Vec3& d : directions) {
+      const Vec3 old_point = mesh_.point(v);
+      const int old_hint = hint(v);
+      const Vec3 trial = project(v, m, old_point + step * d);
+      if ((trial - start).norm() > radius || !allowed(tangle_at(around, trial))) {
+        hint(v) = old_hint;
+        continue;
+      }
+      quads_.set_point(v, trial);
+      if (const double offset = far_offset(faces, best); offset < best) {
+        best = offset;
+        improved = moved = true;
+        break;
+      }
+      quads_.set_point(v, old_point);
+      hint(v) = old_hint;
+    }
+    if (!improved) step *= 0.5;
+  }
+  if (moved) {
+    touch(v);
+    rehold(faces);
+  }
+  return moved;
+}
+
+// Last, the vertices of the quads farther from T0 than the allowance, both
+// ways (far_offset), are fitted, a bounded number of rounds. The moves only
+// watch the quads' centroids, and the largest distances lie elsewhere: on
+// the quads' triangles (their chords over a bump, a twisted quad's
+// diagonals) and at T0 vertices that the quads cut off (a horn's tip). The
+// fit may lower a local minimum sj down to fit_sj_floor, or to the mesh's
+// minimum among valid quads where that is higher, so the minimum the stats
+// report stays (a quad folded over T0 has a negative sj here: with it the
+// fit took valid quads down to nothing, spot 0.069 -> 0.0001). A vertex
+// that found no better place is not tried again.
+void Smoother::fit_far_quads(const Model& t0) {
+  update_reference_normals();
+  hold_witnesses(t0);
+  double lowest = std::numeric_limits<double>::max();
+  for (auto f : mesh_.faces())
+    if (const double sj = face_sj(f); sj > kFlatSj) lowest = std::min(lowest, sj);
+  const double floor = std::max(lowest, options_.fit_sj_floor);
+  std::set<int> stuck;
+  for (int round = 0; round < options_.untangle_rounds; ++round) {
+    std::vector<VertexHandle> vertices;
+    std::set<int> seen = stuck;
+    for (auto f : mesh_.faces())
+      if (far_offset({f}, fit_allowance_) > fit_allowance_)
+        for (auto v : mesh_.fv_range(f))
+          if (seen.insert(quads_.model_vertex(v)).second) vertices.push_back(v);
+    int moves = 0;
+    for (VertexHandle v : vertices) {
+      if (fit_vertex(v, floor)) ++moves;
+      else stuck.insert(quads_.model_vertex(v));
+    }
+    if (moves == 0) return;
+    update_reference_normals();
+  }
 }
 
 void Smoother::untangle(bool valid_only) {
@@ -1236,6 +1408,7 @@ void smooth_quads(QuadModel& quads, const Model& t0, const SmoothOptions& option
     smoother.fix_flat_quads(true);
     smoother.untangle(true);
     smoother.jump_out_of_tangles(true);
+    smoother.fit_far_quads(t0);
   }
   smoother.update_reference_normals();
   r.sj_min_after = smoother.global_min_sj();

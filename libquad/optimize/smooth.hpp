@@ -19,6 +19,12 @@ struct SmoothOptions {
   double max_offset_rel = 1e-3;  // a move may leave a quad's centroid this far from T0 (times
                                  // T0's bounding-box diagonal), or as far as it was: half of
                                  // the 0.2% distance bar
+  double fit_offset_rel = 1.5e-3;  // last, quads farther from T0 than this, both ways (samples of
+                                   // their triangles from T0, T0 vertices from them; times T0's
+                                   // bounding-box diagonal), are fitted: 3/4 of the 0.2% bar
+  double fit_sj_floor = 0.5;  // the fit may lower a local minimum sj down to this (or to the
+                              // mesh's minimum, if higher): with 0.2, the regularization
+                              // could no longer raise the minimum it raised before (teapot)
   int untangle_rounds = 10;   // optimisation rounds over the vertices of quads below sj_floor
   double collapse_below = 0.05;  // a quad tangled or below this sj may go by a diagonal
                                  // collapse, kept when it raises the local minimum
@@ -46,7 +52,10 @@ struct SmoothReport {
 // that no move fixes have an edge rotated (their pair with a neighbour re-split
 // along another hexagon diagonal), and the optimisation runs again; quads
 // still tangled go by the collapse of a diagonal (a free corner merged into
-// the opposite one) when that leaves their region less tangled. sj is measured against T0's
+// the opposite one) when that leaves their region less tangled; last, quads
+// farther from T0 than fit_offset_rel (samples of their triangles, and T0
+// vertices they cut off) have their vertices fitted closer, the minimum sj
+// kept. sj is measured against T0's
 // orientation, so a quad folded over the surface counts as inverted.
 // Quads and T0 must share surface and curve ids. Throws InputError when a quad
 // surface or curve has no counterpart in t0, or a face is not a quad.

@@ -490,3 +490,37 @@ TEST_CASE("a quad flat at a fixed vertex goes by the collapse of its diagonal", 
   for (auto e : quads.mesh.edges()) CHECK(quads.label(e.v0()) != quads.label(e.v1()));
   for (auto v : quads.mesh.vertices()) CHECK(quads.is_corner(v));
 }
+
+TEST_CASE("quads that cut off a tip of T0 are fitted closer to it without a lower minimum sj", "[smooth]") {
+  // T0: the unit square with its middle vertex lifted into a tip of height
+  // 0.01 (0.7% of the diagonal); the quads: a 5 x 5 grid on the plane, its
+  // middle cell spanning the tip's whole base, the other interior vertices
+  // jittered: their minimum sj is what the fit may go down to (above
+  // fit_sj_floor, lowered for this).
+  const double height = 0.01;
+  Model t0 = rectangle_t0(0, 1, 0, 1, 10);
+  for (auto v : t0.mesh.vertices())
+    if ((t0.mesh.point(v) - Vec3(0.5, 0.5, 0)).norm() < 1e-9) t0.mesh.set_point(v, Vec3(0.5, 0.5, height));
+  const int n = 5;
+  const double h = 1.0 / n;
+  QuadModel quads = build_model<PolyMesh>(quad_grid(n, n, false, [&](int i, int j) {
+    const bool jittered = i > 0 && i < n && j > 0 && j < n && !((i == 2 || i == 3) && (j == 2 || j == 3));
+    return Vec3(i * h + (jittered ? 0.3 * h * jitter(i, j, 0) : 0), j * h + (jittered ? 0.3 * h * jitter(i, j, 1) : 0), 0);
+  }));
+  mark(quads, rectangle_sides(1, 0, 1), rectangle_corners(0, 1, 0, 1));
+  const double before_sj = min_sj(quads);
+  const double before = hausdorff_distance(quads.mesh, t0.mesh).b_to_a;
+  REQUIRE(before == Approx(height).epsilon(1e-6));
+
+  SmoothOptions options;
+  options.iterations = 0;  // no Laplacian step: the fit alone moves the vertices
+  options.fit_sj_floor = 0.2;
+  smooth_quads(quads, t0, options);
+
+  CHECK(all_quad(quads));
+  CHECK(quads.mesh.n_faces() == n * n);
+  CHECK(min_sj(quads) >= before_sj - 1e-12);
+  const HausdorffDistance after = hausdorff_distance(quads.mesh, t0.mesh);
+  CHECK(after.b_to_a < 0.6 * before);
+  CHECK(after.a_to_b < 0.6 * before);
+}
