@@ -68,8 +68,24 @@ constexpr double kMinSwapGain = 1e-6;
 // from T0 faces.
 constexpr double kFlatTolerance = 1e-9;
 
-// Rounding slack of the plane test of a T0 face (times T0's diagonal).
+// Rounding slack of the plane test of a T0 face and of the culls by Sphere
+// (times T0's diagonal): they skip only what the exact test would reject.
 constexpr double kPlaneSlack = 1e-9;
+
+// A ball that holds a triangle (about its centroid): a point `bound` or more
+// outside it is at least that far from the triangle.
+struct Sphere {
+  Vec3 centre{0, 0, 0};
+  double radius = 0;
+  static Sphere around(const std::array<Vec3, 3>& c) {
+    const Vec3 centre = (c[0] + c[1] + c[2]) / 3;
+    return {centre, std::sqrt(std::max({(c[0] - centre).sqrnorm(), (c[1] - centre).sqrnorm(), (c[2] - centre).sqrnorm()}))};
+  }
+  bool beyond(const Vec3& p, double bound) const {
+    const double reach = bound + radius;
+    return (p - centre).sqrnorm() >= reach * reach;
+  }
+};
 
 // Whether a triangle fits T0, by a key of its vertices: open addressing with
 // linear probing in one array (std::unordered_map's node per entry made its
@@ -337,10 +353,16 @@ class Remesher {
     if (in_flat_t0(change.before, change.removed)) return true;
     for (const NewTriangle& t : change.after)
       if (!triangle_fits(t)) return false;
+    // A triangle whose ball is beyond the tolerance from a witness cannot cover it.
+    after_spheres_.clear();
+    for (const NewTriangle& t : change.after) after_spheres_.push_back(Sphere::around(t.corner));
+    const double reach = collapse_.max_distance + kPlaneSlack * diagonal_;
     const auto covered = [&](const Vec3& w) {
-      for (const NewTriangle& t : change.after)
-        if ((closest_point_on_triangle(w, t.corner[0], t.corner[1], t.corner[2]) - w).norm() <= collapse_.max_distance)
-          return true;
+      for (std::size_t i = 0; i < change.after.size(); ++i) {
+        if (after_spheres_[i].beyond(w, reach)) continue;
+        const std::array<Vec3, 3>& c = change.after[i].corner;
+        if ((closest_point_on_triangle(w, c[0], c[1], c[2]) - w).norm() <= collapse_.max_distance) return true;
+      }
       return false;
     };
     if (change.removed.is_valid() && !covered(mesh_.point(change.removed))) return false;
@@ -377,19 +399,39 @@ class Remesher {
   }
 
   // After a change: the witnesses `moving` go to the nearest face among
-  // `faces` that is left.
+  // `faces` that is left (the first of equals). The face with the nearest
+  // ball bounds that distance: faces whose ball lies beyond it are skipped.
   void hand_over(const std::vector<FaceHandle>& faces, const std::vector<int>& moving) {
+    if (moving.empty()) return;
+    left_.clear();
+    for (FaceHandle f : faces) {
+      if (mesh_.status(f).deleted()) continue;
+      Piece piece{f, {}, {}};
+      int k = 0;
+      for (auto u : mesh_.fv_range(f)) piece.corner[k++] = mesh_.point(u);
+      piece.sphere = Sphere::around(piece.corner);
+      left_.push_back(piece);
+    }
+    if (left_.empty()) return;
+    const auto distance2 = [](const Vec3& x, const Piece& piece) {
+      return (closest_point_on_triangle(x, piece.corner[0], piece.corner[1], piece.corner[2]) - x).sqrnorm();
+    };
     for (int w : moving) {
       const Vec3& x = witnesses_[w];
+      std::size_t seed = 0;
+      double seed_gap = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < left_.size(); ++i) {
+        const double gap = (x - left_[i].sphere.centre).norm() - left_[i].sphere.radius;
+        if (gap < seed_gap) seed_gap = gap, seed = i;
+      }
+      const double seed_d = distance2(x, left_[seed]);
+      const double bound = std::sqrt(seed_d) + kPlaneSlack * diagonal_;
       FaceHandle best;
       double best_d = std::numeric_limits<double>::infinity();
-      for (FaceHandle f : faces) {
-        if (mesh_.status(f).deleted()) continue;
-        Vec3 c[3];
-        int k = 0;
-        for (auto u : mesh_.fv_range(f)) c[k++] = mesh_.point(u);
-        const double d = (closest_point_on_triangle(x, c[0], c[1], c[2]) - x).sqrnorm();
-        if (d < best_d) best_d = d, best = f;
+      for (std::size_t i = 0; i < left_.size(); ++i) {
+        if (i != seed && left_[i].sphere.beyond(x, bound)) continue;
+        const double d = i == seed ? seed_d : distance2(x, left_[i]);
+        if (d < best_d) best_d = d, best = left_[i].face;
       }
       if (best.is_valid()) face_witnesses_[best.idx()].push_back(w);
     }
@@ -883,6 +925,13 @@ class Remesher {
   // replace and the witnesses they hand on.
   std::vector<FaceHandle> faces_;
   std::vector<int> moving_;
+  struct Piece {  // a face a change left, with its corners and ball
+    FaceHandle face;
+    std::array<Vec3, 3> corner;
+    Sphere sphere;
+  };
+  std::vector<Piece> left_;                    // scratch of hand_over
+  mutable std::vector<Sphere> after_spheres_;  // scratch of change_fits: balls of a change's new triangles
   ReferenceNormal reference_;
   ChangeFit fit_;
   double cos_fit_ = 0;
