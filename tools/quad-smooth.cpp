@@ -21,9 +21,9 @@ int main(int argc, char** argv) {
       reference = lq::reference_surface(quads);
     }
     const lq::cli::OptimizeOptions options = lq::cli::optimize_options(cmd);
-    lq::smooth_quads(quads, reference, options.smooth);
-    lq::compact(quads);
-    lq::regularize_quads(quads, reference, options.regularize);  // compacts what it changed
+    const lq::QuadModel paired = options.never_worse_than_default ? quads : lq::QuadModel{};
+    lq::optimize_stage(quads, reference, options.smooth, options.regularize);
+    if (options.never_worse_than_default) lq::keep_default_optimization_if_better(quads, paired, reference, nullptr);
     lq::cli::write_output(cmd, quads);
     return 0;
   });

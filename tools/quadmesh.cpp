@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
     const lq::cli::OptimizeOptions optimize = lq::cli::optimize_options(cmd);
     options.smooth = optimize.smooth;
     options.regularize = optimize.regularize;
+    options.never_worse_than_default = optimize.never_worse_than_default;
 
     lq::cli::ProgressLine progress(cmd);
     options.progress = std::ref(progress);

@@ -113,7 +113,7 @@ std::vector<Flag> optimize_flags() {
       {"--optimize", "L",
        "0: pairing's quads as they are; 1: smoothing, cleanup, then fewer irregular vertices by local "
        "operations (default); 2: thorough: up to 4 smoothing passes, each kept only when it keeps the "
-       "minimum sj, and twice the topological sweeps"},
+       "minimum sj, and twice the topological sweeps; level 1's result instead when that is better"},
       {"--iterations", "N", "smoothing passes (default: 1, or 4 with --optimize 2)"},
   };
 }
@@ -146,6 +146,7 @@ OptimizeOptions optimize_options(const CommandLine& cmd) {
     constexpr int kThoroughPasses = 4;
     options.smooth.iterations = kThoroughPasses;
     options.regularize.sweeps *= 2;
+    options.never_worse_than_default = true;
   }
   options.smooth.iterations = cmd.integer("--iterations", options.smooth.iterations);
   return options;

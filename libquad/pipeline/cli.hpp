@@ -79,6 +79,7 @@ std::vector<Flag> optimize_flags();
 struct OptimizeOptions {
   SmoothOptions smooth;
   RegularizeOptions regularize;
+  bool never_worse_than_default = false;  // level 2 (see PipelineOptions)
 };
 OptimizeOptions optimize_options(const CommandLine& cmd);
 

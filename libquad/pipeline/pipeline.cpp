@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <sstream>
 
@@ -138,6 +139,32 @@ Model reference_surface(const QuadModel& quads) {
   return reference;
 }
 
+RegularizeReport optimize_stage(QuadModel& quads, const Model& t0, const SmoothOptions& smooth,
+                                const RegularizeOptions& regularize) {
+  smooth_quads(quads, t0, smooth);
+  compact(quads);
+  return regularize_quads(quads, t0, regularize);  // compacts what it changed
+}
+
+bool keep_default_optimization_if_better(QuadModel& optimized, QuadModel paired, const Model& t0,
+                                         RegularizeReport* report) {
+  const RegularizeReport default_report = optimize_stage(paired, t0, SmoothOptions{}, RegularizeOptions{});
+  // The figures of quad-stats: every quad's scaled Jacobian in its own plane.
+  auto min_and_mean = [](const QuadModel& quads) {
+    double lowest = std::numeric_limits<double>::infinity(), sum = 0;
+    for (auto f : quads.mesh.faces()) {
+      const double sj = scaled_jacobian(quads.mesh, f);
+      lowest = std::min(lowest, sj);
+      sum += sj;
+    }
+    return std::make_pair(lowest, sum / std::max<std::size_t>(1, quads.mesh.n_faces()));
+  };
+  if (min_and_mean(paired) <= min_and_mean(optimized)) return false;
+  optimized = std::move(paired);
+  if (report) *report = default_report;
+  return true;
+}
+
 QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats) {
   // The stages' shares of a typical run (bench/: the remesh and the
   // optimisation dominate); the direct method skips field, points and remesh.
@@ -183,6 +210,7 @@ QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats
   stats.time.push_back({"quad", watch.lap()});
 
   quads = handoff(quads);
+  const QuadModel paired = options.never_worse_than_default ? quads : QuadModel{};
   starts("optimize", frontal ? 0.6 : 0.35);
   smooth_quads(quads, t0, options.smooth);
   compact(quads);
@@ -191,6 +219,11 @@ QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats
   starts("regularize", frontal ? 0.75 : 0.65);
   stats.regularize = regularize_quads(quads, t0, options.regularize);  // compacts what it changed
   stats.time.push_back({"regularize", watch.lap()});
+  if (options.never_worse_than_default) {
+    starts("optimize", 0.85);
+    keep_default_optimization_if_better(quads, paired, t0, &stats.regularize);
+    stats.time.push_back({"optimize", watch.lap()});
+  }
 
   stats.output_vertices = quads.num_model_vertices;
   for (auto f : quads.mesh.faces()) (f.valence() == 4 ? stats.quads : stats.non_quads)++;

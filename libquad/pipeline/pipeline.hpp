@@ -63,6 +63,9 @@ struct PipelineOptions {
   PairOptions pair;
   SmoothOptions smooth;
   RegularizeOptions regularize;  // after the smoothing; sweeps = 0: off
+  // Also optimise the paired quads with the default options and keep that
+  // result when it is better (--optimize 2: never worse than the default).
+  bool never_worse_than_default = false;
 };
 
 // Wall-clock seconds per stage, in pipeline order.
@@ -111,6 +114,17 @@ QuadModel pair_stage(Model& model, const SizeRequest& size, const PairOptions& o
 // The reference surface quad-smooth projects onto when no T0 is given: the
 // quads split along their shorter diagonal (for a paired T1, the same surface).
 Model reference_surface(const QuadModel& quads);
+
+// smooth_quads then regularize_quads (quad-smooth and the pipeline's last stages).
+RegularizeReport optimize_stage(QuadModel& quads, const Model& t0, const SmoothOptions& smooth,
+                                const RegularizeOptions& regularize);
+// The default optimize_stage of `paired` (the quads as they were before
+// `optimized` was optimised) replaces `optimized` when it ends with a higher
+// minimum scaled Jacobian, or an equal one and a higher mean: whether the
+// thorough level's extra passes help depends on the mesh (regularisation
+// after more smoothing passes can end lower). Returns whether it did.
+bool keep_default_optimization_if_better(QuadModel& optimized, QuadModel paired, const Model& t0,
+                                         RegularizeReport* report);
 
 // Classify, then field, points, remesh (the frontal method), pair, smooth
 // (projected onto the classified T0), with a handoff between stages; fills
