@@ -191,8 +191,8 @@ bool input_surfaces(const Model& model, std::vector<int>& face_surface, std::vec
 // angle is below min_angle. crease_angle: per model edge, its dihedral angle
 // in degrees when it is a crease found by the angle alone, else negative.
 void drop_soft_inner_creases(const ModelEdges& edges, const Rows& surfaces_of, const std::vector<double>& crease_angle,
-                                const std::vector<double>& length, double min_angle, int num_vertices,
-                                std::vector<char>& feature) {
+                             const std::vector<double>& length, double min_angle, int num_vertices,
+                             std::vector<char>& feature) {
   std::vector<char> dangling(edges.size(), 0);
   for (int e = 0; e < edges.size(); ++e) dangling[e] = feature[e] && crease_angle[e] >= 0 && surfaces_of.size(e) == 1;
   const Rows incident = incident_edges(num_vertices, edges, dangling);
@@ -314,13 +314,16 @@ ClassifyReport classify(Model& model, const ClassifyOptions& options) {
   // Tags with curves (CAD) give the creases; tags without any say nothing about them.
   const std::vector<Vec3> normals = face_normals(mesh);
   const bool detect = !report.input_surfaces || options.detect_angle_features_in_tagged_surfaces || !has_input_curves;
-  std::vector<double> crease_angle(edges.size(), -1.0), length(edges.size(), 0.0);
+  // The angles and lengths of the creases found by the angle alone, only
+  // when soft inner creases are to be dropped.
+  const bool drop_soft = detect && options.inner_crease_angle > options.angle;
+  std::vector<double> crease_angle(drop_soft ? edges.size() : 0, -1.0), length(crease_angle.size(), 0.0);
   if (detect) {
     const double cos_angle = std::cos(options.angle * M_PI / 180.0);
     for (auto e : mesh.edges()) {
       if (e.deleted() || mesh.is_boundary(e) || !is_sharp(mesh, normals, e, cos_angle)) continue;
       const int id = edges.of_mesh_edge[e.idx()];
-      if (!feature[id]) {
+      if (drop_soft && !feature[id]) {
         const Vec3& n0 = normals[e.h0().face().idx()];
         const Vec3& n1 = normals[e.h1().face().idx()];
         crease_angle[id] = std::atan2((n0 % n1).norm(), n0 | n1) * 180.0 / M_PI;
@@ -350,9 +353,8 @@ ClassifyReport classify(Model& model, const ClassifyOptions& options) {
   }
   // Surface boundaries; after a flood fill only seams can separate surfaces, and they already are features.
   const Rows surfaces_of = edge_surfaces(model, edges, face_surface);
-  if (detect && options.inner_crease_angle > options.angle)
-    drop_soft_inner_creases(edges, surfaces_of, crease_angle, length, options.inner_crease_angle, num_vertices,
-                               feature);
+  if (drop_soft)
+    drop_soft_inner_creases(edges, surfaces_of, crease_angle, length, options.inner_crease_angle, num_vertices, feature);
   for (int e = 0; e < edges.size(); ++e)
     if (surfaces_of.size(e) > 1) feature[e] = 1;
 

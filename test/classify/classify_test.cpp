@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -238,36 +239,33 @@ MeshSoup fading_ridge(double slope) {
 }
 
 TEST_CASE("a crease inside its surface stays a curve only when it is sharp on average", "[classify]") {
-  auto ridge_curves = [](const Model& model) {
-    int ridge = 0;  // curves off the boundary
-    for (const Curve& c : model.curves) {
-      bool inside = true;
-      for (auto e : model.mesh.edges())
-        if (model.curve(e) == &c - model.curves.data()) inside = inside && !model.mesh.is_boundary(e);
-      ridge += inside;
-    }
-    return ridge;
+  auto ridge_curves = [](const Model& model) {  // curves without a boundary edge
+    std::vector<char> on_boundary(model.curves.size(), 0);
+    for (auto e : model.mesh.edges())
+      if (model.is_curve(e) && model.mesh.is_boundary(e)) on_boundary[model.curve(e)] = 1;
+    return std::count(on_boundary.begin(), on_boundary.end(), 0);
   };
-  SECTION("soft (dihedral 68 degrees at the boundary, 55 on average): dropped") {
+  auto ridge = [](double slope, double inner_crease_angle, ClassifyReport& report) {
     ClassifyOptions options;
-    options.inner_crease_angle = 60;
-    Model model = build(fading_ridge(1.1));
-    const ClassifyReport r = classify(model, options);
+    options.inner_crease_angle = inner_crease_angle;
+    Model model = build(fading_ridge(slope));
+    report = classify(model, options);
+    return model;
+  };
+  ClassifyReport r;
+  SECTION("soft (dihedral 68 degrees at the boundary, 55 on average): dropped") {
+    const Model model = ridge(1.1, 60, r);
     CHECK(r.surfaces == 1);
     CHECK(ridge_curves(model) == 0);
     CHECK(r.curves == 5);  // the boundary, between its 4 turns and its kink where the ridge meets it
     CHECK(r.corners == 5);
-    Model kept = build(fading_ridge(1.1));  // by default every crease stays
-    const ClassifyReport k = classify(kept);
+    const Model kept = ridge(1.1, ClassifyOptions().inner_crease_angle, r);  // by default every crease stays
     CHECK(ridge_curves(kept) == 1);
-    CHECK(k.corners == 6);  // and the ridge's inner end
+    CHECK(r.corners == 6);  // and the ridge's inner end
     check_corners_consistent(kept);
   }
   SECTION("sharp (82 degrees at the boundary, 64 on average): kept") {
-    ClassifyOptions options;
-    options.inner_crease_angle = 60;
-    Model model = build(fading_ridge(3.0));
-    const ClassifyReport r = classify(model, options);
+    const Model model = ridge(3.0, 60, r);
     CHECK(r.surfaces == 1);
     CHECK(ridge_curves(model) == 1);
     CHECK(r.corners == 6);
