@@ -3,7 +3,6 @@
 #include <sys/resource.h>
 
 #include <cmath>
-#include <limits>
 #include <fstream>
 #include <sstream>
 
@@ -149,15 +148,10 @@ RegularizeReport optimize_stage(QuadModel& quads, const Model& t0, const SmoothO
 bool keep_default_optimization_if_better(QuadModel& optimized, QuadModel paired, const Model& t0,
                                          RegularizeReport* report) {
   const RegularizeReport default_report = optimize_stage(paired, t0, SmoothOptions{}, RegularizeOptions{});
-  // The figures of quad-stats: every quad's scaled Jacobian in its own plane.
+  // The figures of quad-stats.
   auto min_and_mean = [](const QuadModel& quads) {
-    double lowest = std::numeric_limits<double>::infinity(), sum = 0;
-    for (auto f : quads.mesh.faces()) {
-      const double sj = scaled_jacobian(quads.mesh, f);
-      lowest = std::min(lowest, sj);
-      sum += sj;
-    }
-    return std::make_pair(lowest, sum / std::max<std::size_t>(1, quads.mesh.n_faces()));
+    const QualityReport quality = measure_quality(quads);
+    return std::make_pair(quality.sj_min, quality.sj_mean);
   };
   if (min_and_mean(paired) <= min_and_mean(optimized)) return false;
   optimized = std::move(paired);
