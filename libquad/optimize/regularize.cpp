@@ -229,7 +229,7 @@ class Regularizer {
         std::swap(t.now, t.before);
       } else {
         t.before = t.now;
-        projector_.onto_surface(c, surface, t.triangle);
+        projector_.onto_surface(c, surface, t.triangle);  // the centroid's T0 triangle, for its normal
         const Quad q = quad(f);
         int hint = t.triangle;
         t.now.offset = projector_.quad_offset({mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3])},

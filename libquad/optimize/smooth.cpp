@@ -689,13 +689,13 @@ void Smoother::fit_far_quads(const Model& t0) {
     if (const double sj = face_sj(f); sj > kFlatSj) lowest = std::min(lowest, sj);
   const double floor = std::max(lowest, options_.fit_sj_floor);
   std::set<int> stuck;
-  // Per face: whether it was far, and the tick when that was measured; a face
-  // none of whose corners moved since is as far as it was (its samples and
-  // the witnesses it holds depend on its corners alone).
+  // Per face (the fit moves vertices only): whether it was far, and the tick
+  // when that was measured; a face none of whose corners moved since is as
+  // far as it was (its samples and the witnesses it holds depend on its
+  // corners alone).
   std::vector<char> far(mesh_.n_faces(), 0);
   std::vector<long> measured(mesh_.n_faces(), -1);
   auto is_far = [&](FaceHandle f) {
-    if (f.idx() >= static_cast<int>(far.size())) far.resize(f.idx() + 1, 0), measured.resize(f.idx() + 1, -1);
     bool moved = measured[f.idx()] < 0;
     for (auto v : mesh_.fv_range(f)) moved = moved || changed(v) > measured[f.idx()];
     if (moved) {
