@@ -86,6 +86,22 @@ struct Case {
   double h;
 };
 
+// The smooth shapes where fronts meet and the field turns.
+std::vector<Case> meeting_front_cases() {
+  std::vector<Case> cases;
+  cases.push_back({"sphere", shapes::sphere(1, 8), 0.15});
+  cases.push_back({"torus", shapes::torus(2, 0.7, 32, 12), 0.2});
+  cases.push_back({"disk", shapes::disk(8), 0.1});
+  return cases;
+}
+
+// The size field of the uniform size h.
+SizeField uniform_size(const Model& model, double h) {
+  SizeOptions options;
+  options.size = h;
+  return compute_size_field(model, options);
+}
+
 }  // namespace
 
 TEST_CASE("curved and non-manifold shapes: on T0, even curves, corners, exclusion", "[points]") {
@@ -101,9 +117,7 @@ TEST_CASE("curved and non-manifold shapes: on T0, even curves, corners, exclusio
     INFO(c.name);
     const Model model = classified(c.soup);
     const CrossField cross = compute_cross_field(model);
-    SizeOptions options;
-    options.size = c.h;
-    const SizeField size = compute_size_field(model, options);
+    const SizeField size = uniform_size(model, c.h);
     PointReport report;
     const PointSet set = generate_points(model, cross, size, {}, &report);
     CHECK(report.surface_points > 0);
@@ -171,18 +185,11 @@ int lattice_points(const Model& model, const CrossField& cross, const SizeField&
 }  // namespace
 
 TEST_CASE("relaxation: more points at lattice offsets where fronts meet, exclusion kept", "[points]") {
-  const Case cases[] = {
-      {"sphere", shapes::sphere(1, 8), 0.15},
-      {"torus", shapes::torus(2, 0.7, 32, 12), 0.2},
-      {"disk", shapes::disk(8), 0.1},
-  };
-  for (const Case& c : cases) {
+  for (const Case& c : meeting_front_cases()) {
     INFO(c.name);
     const Model model = classified(c.soup);
     const CrossField cross = compute_cross_field(model);
-    SizeOptions size_options;
-    size_options.size = c.h;
-    const SizeField size = compute_size_field(model, size_options);
+    const SizeField size = uniform_size(model, c.h);
     PointOptions relaxed;
     relaxed.relax_iterations = 4;
     PointReport before_report, after_report;
@@ -209,18 +216,11 @@ TEST_CASE("relaxation: more points at lattice offsets where fronts meet, exclusi
 }
 
 TEST_CASE("row alignment: more points at lattice offsets where the field turns, exclusion kept", "[points]") {
-  const Case cases[] = {
-      {"sphere", shapes::sphere(1, 8), 0.15},
-      {"torus", shapes::torus(2, 0.7, 32, 12), 0.2},
-      {"disk", shapes::disk(8), 0.1},
-  };
-  for (const Case& c : cases) {
+  for (const Case& c : meeting_front_cases()) {
     INFO(c.name);
     const Model model = classified(c.soup);
     const CrossField cross = compute_cross_field(model);
-    SizeOptions size_options;
-    size_options.size = c.h;
-    const SizeField size = compute_size_field(model, size_options);
+    const SizeField size = uniform_size(model, c.h);
     PointOptions aligned;
     aligned.row_alignment = 0.2;
     PointReport off_report, on_report;
@@ -328,9 +328,7 @@ TEST_CASE("points do not depend on the scale of the model", "[points]") {
     for (Vec3& p : soup.points) p *= scale;
     const Model model = classified(soup);
     const CrossField cross = compute_cross_field(model);
-    SizeOptions options;
-    options.size = 0.2 * scale;
-    const SizeField size = compute_size_field(model, options);
+    const SizeField size = uniform_size(model, 0.2 * scale);
     PointReport report;
     const PointSet set = generate_points(model, cross, size, {}, &report);
     CHECK(report.rejected_walk == 0);
