@@ -63,6 +63,7 @@ class Smoother {
     offset_allowance_ = options.fix_offset_rel * bbox_diagonal(t0.mesh);
     closeness_ = options.max_offset_rel * bbox_diagonal(t0.mesh);
     fit_allowance_ = options.fit_offset_rel * bbox_diagonal(t0.mesh);
+    work_budget_ = static_cast<long>(options.work_per_quad) * static_cast<long>(mesh_.n_faces());
     for (auto f : mesh_.faces())
       if (mesh_.valence(f) != 4)
         throw InputError("smooth: face " + std::to_string(f.idx()) + " has " +
@@ -82,6 +83,7 @@ class Smoother {
     return n;
   }
   bool topology_changed() const { return topology_changed_; }
+  long evaluations() const { return evaluations_; }
 
   void laplacian_pass();
   void merge_doublets();
@@ -270,7 +272,9 @@ class Smoother {
     }
     return n;
   }
-  static Tangle tangle_at(Neighbourhood& n, const Vec3& p) {
+  bool out_of_work() const { return evaluations_ >= work_budget_; }
+  Tangle tangle_at(Neighbourhood& n, const Vec3& p) {
+    evaluations_ += static_cast<long>(n.corners.size());
     Tangle t;
     for (std::size_t f = 0; f < n.corners.size(); ++f) {
       for (int i = 0; i < 4; ++i)
@@ -441,6 +445,8 @@ class Smoother {
   double offset_allowance_ = 0;        // options_.fix_offset_rel times T0's bounding-box diagonal
   double closeness_ = 0;               // options_.max_offset_rel times T0's bounding-box diagonal
   double fit_allowance_ = 0;           // options_.fit_offset_rel times T0's bounding-box diagonal
+  long evaluations_ = 0;               // quads measured by tangle_at so far
+  long work_budget_ = 0;               // evaluations after which the steps that only raise valid quads stop
   long tick_ = 0;
   bool topology_changed_ = false;
 };
@@ -713,6 +719,7 @@ void Smoother::fit_far_quads(const Model& t0) {
           if (seen.insert(quads_.model_vertex(v)).second) vertices.push_back(v);
     int moves = 0;
     for (VertexHandle v : vertices) {
+      if (out_of_work()) return;
       if (fit_vertex(v, floor)) ++moves;
       else stuck.insert(quads_.model_vertex(v));
     }
@@ -734,6 +741,7 @@ void Smoother::untangle(bool valid_only) {
     int moves = 0;
     for (VertexHandle v : vertices) {
       if (valid_only) {
+        if (out_of_work()) return;
         const Tangle around = tangle(faces_around(v));
         if (around.inverted + around.folded > 0) continue;
       }
@@ -1067,6 +1075,7 @@ void Smoother::jump_out_of_tangles(bool low) {
         if (!changed_since) continue;
         const Tangle around = tangle(std::vector<FaceHandle>(region.begin(), region.end()));
         if (around.inverted + around.folded > 0) continue;
+        if (out_of_work()) return;
       }
       if (movers.size() > 1 && try_jump(movers)) {
         ++jumps;
@@ -1391,6 +1400,7 @@ void Smoother::fix_flat_quads(bool last) {
 
 void smooth_quads(QuadModel& quads, const Model& t0, const SmoothOptions& options, SmoothReport* report) {
   if (options.iterations < 0) throw InputError("smooth: iterations must be >= 0");
+  if (options.work_per_quad < 0) throw InputError("smooth: work_per_quad must be >= 0");
   SmoothReport local;
   SmoothReport& r = report ? *report : local;
   r = SmoothReport{};
@@ -1428,6 +1438,7 @@ void smooth_quads(QuadModel& quads, const Model& t0, const SmoothOptions& option
   smoother.update_reference_normals();
   r.sj_min_after = smoother.global_min_sj();
   r.inverted_after = smoother.count_inverted();
+  r.evaluations = smoother.evaluations();
   if (smoother.topology_changed()) compact(quads);
 }
 

@@ -28,6 +28,10 @@ struct SmoothOptions {
   int untangle_rounds = 10;   // optimisation rounds over the vertices of quads below sj_floor
   double collapse_below = 0.05;  // a quad tangled or below this sj may go by a diagonal
                                  // collapse, kept when it raises the local minimum
+  int work_per_quad = 1000;  // quad evaluations per quad of the input mesh after which the
+                             // steps that only raise valid quads (the jumps and optimisation
+                             // of low quads, the fit) stop: the dev models spend at most 470,
+                             // a needle far thinner than the size, nearly all low, 24000
 };
 
 struct SmoothReport {
@@ -40,6 +44,7 @@ struct SmoothReport {
   int diagonals_collapsed = 0;  // tangled quads removed by merging two opposite corners
   int inner_splits = 0;         // quads still below sj_floor at the end split into five (an inner quad)
   int inverted_after = 0;       // quads still with sj <= 0 at the end
+  long evaluations = 0;         // quads measured by the moves' searches (the unit of work_per_quad)
   double sj_min_before = 0, sj_min_after = 0;
 };
 
