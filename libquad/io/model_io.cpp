@@ -34,19 +34,13 @@ MeshSoup soup_with_records(const ModelT<Mesh>& model) {
 }
 
 template <class Mesh>
-ModelT<Mesh> model_from_soup(const MeshSoup& soup, const std::vector<std::string>& records,
-                             const BuildOptions& options, BuildReport* report, const std::string& name) {
-  BuildReport local;
-  ModelT<Mesh> model;
+ModelT<Mesh> build_named(const MeshSoup& soup, const BuildOptions& options, BuildReport& report,
+                         const std::string& name) {
   try {
-    model = build_model<Mesh>(soup, options, &local);
+    return build_model<Mesh>(soup, options, &report);
   } catch (const InputError& e) {
     throw InputError(name + ": " + e.what());  // the builder does not know the file
   }
-  // Input lines (MSH curves) only mark features; recorded curves replace them.
-  if (!records.empty()) apply_sidecar(parse_sidecar(records, name), local.point_model, model, name);
-  if (report) *report = std::move(local);
-  return model;
 }
 
 }  // namespace
@@ -84,7 +78,12 @@ ModelT<Mesh> read_model(const std::string& path, const ModelReadOptions& options
     const std::string side = sidecar_path(path);
     if (std::ifstream(side).good()) records = read_lines(side);
   }
-  return model_from_soup<Mesh>(soup, records, options.build, report, path);
+  BuildReport local;
+  ModelT<Mesh> model = build_named<Mesh>(soup, options.build, local, path);
+  // Input lines (MSH curves) only mark features; recorded curves replace them.
+  if (!records.empty()) apply_sidecar(parse_sidecar(records, path), local.point_model, model, path);
+  if (report) *report = std::move(local);
+  return model;
 }
 
 template <class Mesh>
@@ -103,10 +102,14 @@ void write_model(const std::string& path, const ModelT<Mesh>& model, const Write
 
 template <class Mesh>
 ModelT<Mesh> handoff(const ModelT<Mesh>& model) {
-  MeshSoup soup = soup_with_records(model);
-  soup.lines.clear();  // an OBJ stream carries no line elements
-  soup.line_tag.clear();
-  return model_from_soup<Mesh>(soup, soup.sidecar, BuildOptions{}, nullptr, "-");
+  ModelT<Mesh> compacted = model;
+  compact(compacted);
+  // The mesh as an OBJ stream carries it (no line elements), the records as
+  // the reader parses them: only the text is left out.
+  BuildReport build;
+  ModelT<Mesh> next = build_named<Mesh>(model_to_soup(compacted), BuildOptions{}, build, "-");
+  apply_sidecar(as_read_back(sidecar_of(compacted)), build.point_model, next, "-");
+  return next;
 }
 
 template Model read_model(const std::string&, const ModelReadOptions&, BuildReport*);

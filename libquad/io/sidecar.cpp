@@ -96,6 +96,20 @@ std::vector<std::string> format_sidecar(const Sidecar& sidecar) {
   return lines;
 }
 
+Sidecar as_read_back(Sidecar sidecar) {
+  bool named = false;
+  for (std::string& name : sidecar.surface_names) {
+    const std::vector<std::string> w = record_syntax::words(name);
+    name = w.empty() ? std::string() : w[0];
+    named |= !name.empty();
+  }
+  if (named)
+    sidecar.surface_names.resize(sidecar.num_surfaces);
+  else
+    sidecar.surface_names.clear();
+  return sidecar;
+}
+
 template <class Mesh>
 Sidecar sidecar_of(const ModelT<Mesh>& model) {
   Sidecar sidecar;

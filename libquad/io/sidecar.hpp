@@ -28,6 +28,11 @@ bool is_stage_record(const std::string& keyword);
 // Throws InputError("<name>: line N: <cause>") for a record it cannot read.
 Sidecar parse_sidecar(const std::vector<std::string>& lines, const std::string& name);
 std::vector<std::string> format_sidecar(const Sidecar& sidecar);
+// parse_sidecar(format_sidecar(sidecar)) without the text, for records
+// format_sidecar can write (every number is an integer, so it reads back
+// exactly): a surface name keeps its first word only, and the names are
+// one per surface, or none when no surface has a name.
+Sidecar as_read_back(Sidecar sidecar);
 
 // The records of a model: surfaces, curves, corners, labels.
 template <class Mesh>
