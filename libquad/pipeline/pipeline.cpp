@@ -63,8 +63,12 @@ ClassifyReport classify_stage(Model& model, const ClassifyOptions& options) {
   return report;
 }
 
+Fields compute_fields(const Model& model, const SizeOptions& size, const CrossFieldOptions& cross) {
+  return {compute_cross_field(model, cross), compute_size_field(model, size)};
+}
+
 Fields field_stage(Model& model, const SizeOptions& size, const CrossFieldOptions& cross) {
-  Fields fields{compute_cross_field(model, cross), compute_size_field(model, size)};
+  Fields fields = compute_fields(model, size, cross);
   std::vector<std::string> records = without_field_records(model.stage_records);
   for (auto&& more : {cross_field_records(fields.cross, model), size_field_records(fields.size, model)})
     records.insert(records.end(), more.begin(), more.end());
@@ -178,16 +182,17 @@ QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats
   const Model t0 = model;
   SizeRequest uniform;  // the direct method only: the frontal one pairs T1 as it is
   if (frontal) {
+    // No field or point records, which only the tools write: the remesh takes
+    // the points as they are and drops the stage records. Neither stage
+    // changes the mesh: it stays the one the last handoff gave, which a pipe
+    // would carry unchanged (reading back a read-back model gives it again).
     starts("field", 0.02);
-    const Fields fields = field_stage(model, options.size, options.cross);
+    const Fields fields = compute_fields(model, options.size, options.cross);
     stats.singularities = static_cast<int>(fields.cross.singularities().size());
     stats.time.push_back({"field", watch.lap()});
 
-    // The field and point stages only append records: the mesh stays the one
-    // the last handoff read back, which a pipe would carry unchanged (reading
-    // back a model that was itself read back gives it again).
     starts("points", 0.1);
-    const PointSet points = points_stage(model, fields, options.points, &stats.points);
+    const PointSet points = generate_points(model, fields.cross, fields.size, options.points, &stats.points);
     stats.time.push_back({"points", watch.lap()});
 
     starts("remesh", 0.2);

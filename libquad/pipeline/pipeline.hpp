@@ -99,11 +99,14 @@ struct Fields {
   CrossField cross;
   SizeField size;
 };
+// The fields alone, no records (run_pipeline, which writes none).
+Fields compute_fields(const Model& model, const SizeOptions& size, const CrossFieldOptions& cross = {});
 Fields field_stage(Model& model, const SizeOptions& size, const CrossFieldOptions& cross = {});
 // quad-points: the points of the fields, appended to the stage records.
 PointSet points_stage(Model& model, const Fields& fields, const PointOptions& options = {},
                       PointReport* report = nullptr);
-// quad-remesh: T0 with its point records becomes T1 (labels on every vertex).
+// quad-remesh: T0 and its points become T1 (labels on every vertex), without
+// stage records.
 RemeshReport remesh_stage(Model& model, const PointSet& points, const RemeshOptions& options = {});
 // quad-pair: a model labeled on every vertex (a remeshed T1) is paired as it
 // is. Otherwise (the direct method) it is refined to the requested size
@@ -127,7 +130,9 @@ bool keep_default_optimization_if_better(QuadModel& optimized, QuadModel paired,
                                          RegularizeReport* report);
 
 // Classify, then field, points, remesh (the frontal method), pair, smooth
-// (projected onto the classified T0), with a handoff between stages; fills
+// (projected onto the classified T0), with a handoff after classify, remesh
+// and pair (where a pipe rebuilds the mesh); no stage records are formatted,
+// as nothing in between is written. Fills
 // stats (times, counts) but not the quality, which the caller measures when it
 // wants it.
 QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats);
