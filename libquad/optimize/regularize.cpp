@@ -230,16 +230,29 @@ class Regularizer {
       } else {
         t.before = t.now;
         projector_.onto_surface(c, surface, t.triangle);  // the centroid's T0 triangle, for its normal
-        const Quad q = quad(f);
-        int hint = t.triangle;
-        t.now.offset = projector_.quad_offset({mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3])},
-                                              surface, hint);
+        t.now = FaceT0::Entry();
         t.now.known = true;
         t.now.centroid = c;
+        t.now.triangle = t.triangle;
         t.now.normal = projector_.triangle_normal(t.triangle);
       }
     }
     return t.now.normal * sign;
+  }
+  // The distance of f to T0 (T0Projector::quad_offset) at its current
+  // centroid, measured once per centroid and only when asked: the regions of
+  // the tries hold a few of the faces.
+  double offset(FaceHandle f) {
+    reference_normal(f);
+    FaceT0::Entry& now = face_t0(f).now;
+    if (!now.known) return 0;  // a surface T0 lacks
+    if (now.offset < 0) {
+      const Quad q = quad(f);
+      int hint = now.triangle;
+      now.offset = projector_.quad_offset({mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3])},
+                                          quads_.surface(f), hint);
+    }
+    return now.offset;
   }
   Vec3 principal_normal(const Quad& q) const {
     const Vec3 p[4] = {mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3])};
@@ -298,7 +311,7 @@ class Regularizer {
     RegionQuality q;
     for (FaceHandle f : faces) {
       q.min_sj = std::min(q.min_sj, face_sj(f));
-      q.offset = std::max(q.offset, face_t0(f).now.offset);
+      q.offset = std::max(q.offset, offset(f));
     }
     return q;
   }
@@ -315,8 +328,9 @@ class Regularizer {
     struct Entry {
       bool known = false;
       Vec3 centroid, normal;
-      double offset = 0;  // distance of the quad to T0 (quad_offset: its corners
-                          // moved when its centroid did, up to exact coincidence)
+      int triangle = -1;  // the T0 triangle nearest the centroid
+      double offset = -1;  // distance of the quad to T0 (quad_offset: its corners
+                           // moved when its centroid did, up to exact coincidence); -1 until asked
       bool at(const Vec3& c) const { return known && centroid == c; }
     };
     int triangle = -1;
@@ -629,7 +643,7 @@ bool Regularizer::finish(std::vector<Edit>& edits, const std::vector<VertexHandl
   // the likeliest to fail.
   const double limit = std::max(before.offset, offset_allowance_);
   for (auto f = faces.rbegin(); kept && f != faces.rend(); ++f)
-    kept = !folded(*f) && face_t0(*f).now.offset <= limit;
+    kept = !folded(*f) && offset(*f) <= limit;
   if (kept) {
     for (const Edit& edit : edits)
       if (edit.gone.is_valid()) mesh_.delete_vertex(edit.gone, false);
