@@ -1,6 +1,7 @@
 #include "optimize/projection.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <vector>
 
 #include "core/error.hpp"
@@ -48,6 +49,20 @@ Vec3 T0Projector::triangle_normal(int triangle) const {
   const Vec3 b = mesh.point(mesh.to_vertex_handle(h));
   const Vec3 c = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)));
   return OpenMesh::cross(b - a, c - a).normalize_cond();
+}
+
+double T0Projector::triangle_distance(const Vec3& p, int surface, int triangle) const {
+  const TriMesh& mesh = t0_.mesh;
+  const FaceHandle f(triangle);
+  if (triangle < 0 || triangle >= static_cast<int>(mesh.n_faces()) || mesh.status(f).deleted() ||
+      t0_.surface(f) != surface)
+    return std::numeric_limits<double>::infinity();
+  // The corners in the order the trees hold them: the same arithmetic as their search.
+  auto h = mesh.halfedge_handle(f);
+  const Vec3 a = mesh.point(mesh.from_vertex_handle(h));
+  const Vec3 b = mesh.point(mesh.to_vertex_handle(h));
+  const Vec3 c = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)));
+  return (closest_point_on_triangle(p, a, b, c) - p).norm();
 }
 
 namespace {

@@ -36,6 +36,10 @@ class T0Projector {
   // from it there, not at the quad's centroid, most of all on a twisted quad.
   // `hint` as in onto_surface.
   double quad_offset(const std::array<Vec3, 4>& corners, int surface, int& hint) const;
+  // The distance of p to the t0 triangle `triangle` when that is one of
+  // `surface`, else infinity: onto_surface from that hint tests it first, so
+  // its point is no farther, to the last bit (an upper bound without search).
+  double triangle_distance(const Vec3& p, int surface, int triangle) const;
   // Unit normal of a t0 triangle, in t0's orientation.
   Vec3 triangle_normal(int triangle) const;
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <utility>
 #include <vector>
@@ -195,12 +196,19 @@ class Smoother {
       face_hints_.resize(mesh_.n_faces(), -1);
       offsets_.resize(mesh_.n_faces(), 0.0);
       reference_tick_.resize(mesh_.n_faces(), -1);
+      projected_.resize(mesh_.n_faces(), std::nullopt);
     }
     const int surface = quads_.surface(f);
     Vec3 reference(0, 0, 0);
     if (projector_.has_surface(surface)) {
       int& h = face_hints_[f.idx()];
-      offsets_[f.idx()] = centroid_offset(f, surface, h);
+      // A centroid projected last time lands on the same triangle again (the
+      // search from it finds nothing strictly nearer): only moved ones are.
+      const Vec3 c = centroid(f);
+      if (projected_[f.idx()] != c) {
+        offsets_[f.idx()] = (projector_.onto_surface(c, surface, h) - c).norm();
+        projected_[f.idx()] = c;
+      }
       auto it = orientation_.find(surface);
       reference = projector_.triangle_normal(h) * (it == orientation_.end() ? 1.0 : it->second);
     }
@@ -291,22 +299,23 @@ class Smoother {
     }
     return t;
   }
-  // The largest distance of the faces' centroids to T0. A move may not raise
-  // it above both closeness_ and what it was: moves that raise the quality
-  // by lifting quads off the surface are not taken.
-  double max_offset(const std::vector<FaceHandle>& faces) const {
-    double offset = 0;
+  // The largest distance of the faces' centroids to T0, or `floor` when that
+  // is larger. A move may not raise it above both closeness_ and what it was:
+  // moves that raise the quality by lifting quads off the surface are not
+  // taken. A face whose distance to its hint triangle is within the running
+  // maximum cannot raise it (the search from that hint finds no farther
+  // point) and goes without a search.
+  double max_offset(const std::vector<FaceHandle>& faces, double floor) const {
+    double offset = floor;
     for (FaceHandle f : faces) {
       const int surface = quads_.surface(f);
+      if (!projector_.has_surface(surface)) continue;
       int hint = face_hints_[f.idx()];  // a trial: the face's own hint stays
-      if (projector_.has_surface(surface)) offset = std::max(offset, centroid_offset(f, surface, hint));
+      const Vec3 c = centroid(f);
+      if (projector_.triangle_distance(c, surface, hint) <= offset) continue;
+      offset = std::max(offset, (projector_.onto_surface(c, surface, hint) - c).norm());
     }
     return offset;
-  }
-  // The distance of f's centroid to `surface` of T0; `hint` as in T0Projector.
-  double centroid_offset(FaceHandle f, int surface, int& hint) const {
-    const Vec3 c = centroid(f);
-    return (projector_.onto_surface(c, surface, hint) - c).norm();
   }
   // How far the faces are from T0, both ways: the largest distance of their
   // samples to T0 (T0Projector::quad_offset) and of the T0 witnesses they
@@ -437,6 +446,7 @@ class Smoother {
   std::vector<Vec3> reference_;   // per face: unit reference normal, or zero
   std::vector<int> face_hints_;   // per face: t0 triangle nearest its centroid
   std::vector<double> offsets_;   // per face: distance of its centroid to T0
+  std::vector<std::optional<Vec3>> projected_;  // per face: the centroid offsets_ and face_hints_ are for
   std::vector<Vec3> witnesses_;   // T0 vertices, one per model vertex (fit_far_quads)
   std::vector<std::vector<int>> held_;  // per face: the witnesses it holds
   std::map<int, double> orientation_;  // per surface: +1 or -1
@@ -515,13 +525,23 @@ bool Smoother::try_move(VertexHandle v, const Mobility& m, const Vec3& p, const 
                         const Tangle& before) {
   const Vec3 old_point = mesh_.point(v);
   const int old_hint = hint(v);
-  // Half an allowance more: the first pass pulls vertices that are off T0 onto it.
-  const double allowed = std::max(closeness_, max_offset(faces) + 0.5 * closeness_);
-  quads_.set_point(v, project(v, m, p));
+  const Vec3 new_point = project(v, m, p);
+  quads_.set_point(v, new_point);
   const Tangle after = tangle(faces);
+  // Half an allowance more than before: the first pass pulls vertices that
+  // are off T0 onto it. The old offset is only measured when the new one is
+  // above closeness_ (most moves stay within it).
+  const auto near_enough = [&] {
+    const double offset = max_offset(faces, closeness_);
+    if (offset <= closeness_) return true;
+    quads_.set_point(v, old_point);
+    const double old_offset = max_offset(faces, 0.5 * closeness_);  // at most that adds up to closeness_
+    quads_.set_point(v, new_point);
+    return offset <= old_offset + 0.5 * closeness_;
+  };
   const bool accept = (before.min_sj <= kFlatSj ? after.better_than(before)
                                                 : after.min_sj > kFlatSj && (after.min_sj >= before.min_sj || after.min_sj >= options_.sj_floor)) &&
-                      max_offset(faces) <= allowed;
+                      near_enough();
   if (!accept) {
     quads_.set_point(v, old_point);
     hint(v) = old_hint;
@@ -563,7 +583,9 @@ bool Smoother::optimize_vertex(VertexHandle v) {
   const std::vector<Vec3> directions = search_directions(v, m, faces);
   Neighbourhood around = neighbourhood(v, faces);
   Tangle best = tangle_at(around, mesh_.point(v));
-  double allowed = std::max(closeness_, max_offset(faces));
+  // The offset allowed to a better trial: closeness_, or the offset where v
+  // stands when that is larger (measured on the first trial beyond closeness_).
+  double allowed = -1;
   bool moved = false;
   constexpr int kMaxSteps = 40;
   const double min_step = step * 1e-3;
@@ -576,13 +598,18 @@ bool Smoother::optimize_vertex(VertexHandle v) {
       const Tangle t = tangle_at(around, trial);
       if (t.better_than(best) && (trial - start).norm() <= radius) {
         quads_.set_point(v, trial);
-        const double offset = max_offset(faces);
-        if (offset > allowed) {
+        const double offset = max_offset(faces, closeness_);
+        if (offset > closeness_ && allowed < 0) {
+          quads_.set_point(v, old_point);
+          allowed = max_offset(faces, closeness_);
+          quads_.set_point(v, trial);
+        }
+        if (offset > std::max(closeness_, allowed)) {
           quads_.set_point(v, old_point);
           hint(v) = old_hint;
           continue;
         }
-        allowed = std::max(closeness_, offset);
+        allowed = offset;
         best = t;
         improved = moved = true;
         break;
