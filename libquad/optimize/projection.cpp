@@ -83,9 +83,11 @@ Vec3 T0Projector::onto_surface(const Vec3& p, int surface, int& hint) const {
   return closest(trees_->surfaces, surface, "surface", p, hint);
 }
 
-double T0Projector::quad_offset(const std::array<Vec3, 4>& corners, int surface, int& hint) const {
-  double offset = 0;
-  auto sample = [&](const Vec3& p) { offset = std::max(offset, (onto_surface(p, surface, hint) - p).norm()); };
+double T0Projector::quad_offset(const std::array<Vec3, 4>& corners, int surface, int& hint, double floor) const {
+  double offset = floor;
+  auto sample = [&](const Vec3& p) {
+    if (triangle_distance(p, surface, hint) > offset) offset = std::max(offset, (onto_surface(p, surface, hint) - p).norm());
+  };
   for (int k = 0; k < 2; ++k) {
     sample(0.5 * (corners[k] + corners[k + 2]));
     sample((corners[k] + corners[k + 1] + corners[k + 2]) / 3);

@@ -34,8 +34,11 @@ class T0Projector {
   // its diagonals and the centroids of the triangles of both its splits (a
   // writer may split it either way). On a curved T0 a chord lies farthest
   // from it there, not at the quad's centroid, most of all on a twisted quad.
-  // `hint` as in onto_surface.
-  double quad_offset(const std::array<Vec3, 4>& corners, int surface, int& hint) const;
+  // `hint` as in onto_surface. The result is the larger of that distance and
+  // `floor` (the callers tell apart only distances beyond a bound): a sample
+  // no farther than the running maximum from the hint triangle
+  // (triangle_distance) goes without a search.
+  double quad_offset(const std::array<Vec3, 4>& corners, int surface, int& hint, double floor) const;
   // The distance of p to the t0 triangle `triangle` when that is one of
   // `surface`, else infinity: onto_surface from that hint tests it first, so
   // its point is no farther, to the last bit (an upper bound without search).

@@ -240,8 +240,9 @@ class Regularizer {
     return t.now.normal * sign;
   }
   // The distance of f to T0 (T0Projector::quad_offset) at its current
-  // centroid, measured once per centroid and only when asked: the regions of
-  // the tries hold a few of the faces.
+  // centroid, or the allowance when larger (the check tells apart only
+  // distances beyond it), measured once per centroid and only when asked:
+  // the regions of the tries hold a few of the faces.
   double offset(FaceHandle f) {
     reference_normal(f);
     FaceT0::Entry& now = face_t0(f).now;
@@ -250,7 +251,7 @@ class Regularizer {
       const Quad q = quad(f);
       int hint = now.triangle;
       now.offset = projector_.quad_offset({mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3])},
-                                          quads_.surface(f), hint);
+                                          quads_.surface(f), hint, offset_allowance_);
     }
     return now.offset;
   }
@@ -329,8 +330,8 @@ class Regularizer {
       bool known = false;
       Vec3 centroid, normal;
       int triangle = -1;  // the T0 triangle nearest the centroid
-      double offset = -1;  // distance of the quad to T0 (quad_offset: its corners
-                           // moved when its centroid did, up to exact coincidence); -1 until asked
+      double offset = -1;  // offset(): distance of the quad to T0 (its corners moved
+                           // when its centroid did, up to exact coincidence); -1 until asked
       bool at(const Vec3& c) const { return known && centroid == c; }
     };
     int triangle = -1;

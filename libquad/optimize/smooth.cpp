@@ -319,13 +319,14 @@ class Smoother {
   }
   // How far the faces are from T0, both ways: the largest distance of their
   // samples to T0 (T0Projector::quad_offset) and of the T0 witnesses they
-  // hold to the nearest of them. Stops early once above `limit`.
+  // hold to the nearest of them, or fit_allowance_ when that is larger (the
+  // fit tells apart only distances beyond it). Stops early once above `limit`.
   double far_offset(const std::vector<FaceHandle>& faces,
                     double limit = std::numeric_limits<double>::max()) const {
-    double offset = 0;
+    double offset = fit_allowance_;
     for (FaceHandle f : faces) {
       const int surface = quads_.surface(f);
-      if (projector_.has_surface(surface)) offset = std::max(offset, face_offset(f, surface));
+      if (projector_.has_surface(surface)) offset = face_offset(f, surface, offset);
       if (offset > limit) return offset;
     }
     for (FaceHandle f : faces)
@@ -335,12 +336,12 @@ class Smoother {
       }
     return offset;
   }
-  // The distance of f to `surface` of T0 (T0Projector::quad_offset).
-  double face_offset(FaceHandle f, int surface) const {
+  // The distance of f to `surface` of T0, or floor when larger (T0Projector::quad_offset).
+  double face_offset(FaceHandle f, int surface, double floor) const {
     const Quad q = quad(f);
     int hint = face_hints_[f.idx()];  // a trial: the face's own hint stays
     return projector_.quad_offset({mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3])}, surface,
-                                  hint);
+                                  hint, floor);
   }
   // The distance of p to quad f: the farther of its two splits' distances.
   double quad_distance(const Vec3& p, FaceHandle f) const {
