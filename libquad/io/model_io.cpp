@@ -104,8 +104,7 @@ template <class Mesh>
 ModelT<Mesh> handoff(const ModelT<Mesh>& model) {
   ModelT<Mesh> compacted = model;
   compact(compacted);
-  // The mesh as an OBJ stream carries it (no line elements), the records as
-  // the reader parses them: only the text is left out.
+  // No line elements: an OBJ stream carries none.
   BuildReport build;
   ModelT<Mesh> next = build_named<Mesh>(model_to_soup(compacted), BuildOptions{}, build, "-");
   apply_sidecar(as_read_back(sidecar_of(compacted)), build.point_model, next, "-");

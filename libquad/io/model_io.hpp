@@ -26,9 +26,12 @@ ModelT<Mesh> read_model(const std::string& path, const ModelReadOptions& options
 template <class Mesh>
 void write_model(const std::string& path, const ModelT<Mesh>& model, const WriteOptions& options = {});
 
-// What the next stage of a pipe would read: the model written and read back,
-// in memory. quadmesh hands each stage's result over this way, so that it
-// gives exactly the mesh of the piped tools.
+// What the next stage of a pipe would read: the model compacted and rebuilt
+// from its soup (vertex, face and halfedge order of a read), with the records
+// as the reader parses them, without the text (docs/algorithms/pipeline.md).
+// quadmesh hands each stage's result over this way, so that it gives exactly
+// the mesh of the piped tools. Unlike an OBJ reader, it names no unnamed
+// surface "s<id>".
 template <class Mesh>
 ModelT<Mesh> handoff(const ModelT<Mesh>& model);
 
