@@ -202,6 +202,9 @@ class Smoother {
     Vec3 reference(0, 0, 0);
     if (projector_.has_surface(surface)) {
       int& h = face_hints_[f.idx()];
+      // A first search starts at the triangle of a neighbour (see project()).
+      for (auto g = mesh_.ff_begin(f); h < 0 && g.is_valid(); ++g)
+        if (g->idx() < static_cast<int>(face_hints_.size()) && quads_.surface(*g) == surface) h = face_hints_[g->idx()];
       // A centroid projected last time lands on the same triangle again (the
       // search from it finds nothing strictly nearer): only moved ones are.
       const Vec3 c = centroid(f);
@@ -390,8 +393,13 @@ class Smoother {
   std::vector<VertexHandle> curve_neighbours(VertexHandle v, int curve) const;
   bool laplacian_target(VertexHandle v, const Mobility& m, Vec3& target) const;
   Vec3 project(VertexHandle v, const Mobility& m, const Vec3& p) {
-    return m.freedom == Freedom::Curve ? projector_.onto_curve(p, m.id, hint(v))
-                                       : projector_.onto_surface(p, m.id, hint(v));
+    if (m.freedom == Freedom::Curve) return projector_.onto_curve(p, m.id, hint(v));
+    int& h = hint(v);
+    // A first search starts at the triangle of a face at v (a box search
+    // around it instead of a nearest-boxes one).
+    for (auto f = mesh_.vf_begin(v); h < 0 && f.is_valid(); ++f)
+      if (f->idx() < static_cast<int>(face_hints_.size())) h = face_hints_[f->idx()];
+    return projector_.onto_surface(p, m.id, h);
   }
   // Moves v (all copies) to the projection of p if the sj rule allows it.
   bool try_move(VertexHandle v, const Mobility& m, const Vec3& p, const std::vector<FaceHandle>& faces,
