@@ -43,6 +43,28 @@ ModelT<Mesh> build_named(const MeshSoup& soup, const BuildOptions& options, Buil
   }
 }
 
+// Whether compact() would leave the model as it is: nothing deleted (its
+// garbage collection then moves no element) and the model vertex ids numbered
+// by first appearance in vertex order (its renumbering is then the identity).
+template <class Mesh>
+bool is_compact(const ModelT<Mesh>& model) {
+  const Mesh& mesh = model.mesh;
+  auto none_deleted = [&](auto elements) {
+    for (auto x : elements)
+      if (mesh.status(x).deleted()) return false;
+    return true;
+  };
+  if (!none_deleted(mesh.all_vertices()) || !none_deleted(mesh.all_edges()) || !none_deleted(mesh.all_faces()))
+    return false;
+  int next = 0;
+  for (auto v : mesh.vertices()) {
+    const int m = model.model_vertex(v);
+    if (m > next) return false;
+    next += m == next;
+  }
+  return next == model.num_model_vertices;
+}
+
 }  // namespace
 
 void write_text_file(const std::string& path, const std::string& text) {
@@ -102,12 +124,19 @@ void write_model(const std::string& path, const ModelT<Mesh>& model, const Write
 
 template <class Mesh>
 ModelT<Mesh> handoff(const ModelT<Mesh>& model) {
-  ModelT<Mesh> compacted = model;
-  compact(compacted);
+  // A compact model (the remesh's T1 is one) is read as it is, not copied;
+  // compact() would also relink the copy lists, which no step here reads.
+  ModelT<Mesh> compacted;
+  const ModelT<Mesh>* written = &model;
+  if (!is_compact(model)) {
+    compacted = model;
+    compact(compacted);
+    written = &compacted;
+  }
   // No line elements: an OBJ stream carries none.
   BuildReport build;
-  ModelT<Mesh> next = build_named<Mesh>(model_to_soup(compacted), BuildOptions{}, build, "-");
-  apply_sidecar(as_read_back(sidecar_of(compacted)), build.point_model, next, "-");
+  ModelT<Mesh> next = build_named<Mesh>(model_to_soup(*written), BuildOptions{}, build, "-");
+  apply_sidecar(as_read_back(sidecar_of(*written)), build.point_model, next, "-");
   return next;
 }
 

@@ -110,6 +110,20 @@ TEST_CASE("handoff gives the model of the text route", "[io][handoff]") {
   // Handing over again changes nothing.
   check_same_model(handoff(handed), handed);
 
+  SECTION("a model with a deleted vertex: compacted first") {
+    Model holed = handed;
+    VertexHandle inner;
+    for (auto v : holed.mesh.vertices()) {
+      bool on_curve = holed.is_corner(v);
+      for (auto e : v.edges()) on_curve = on_curve || holed.curve(e) != Model::kNone;
+      if (!on_curve) inner = v;
+    }
+    REQUIRE(inner.is_valid());
+    holed.mesh.delete_vertex(inner);
+    const Model back = handoff(holed);
+    check_same_model(back, through_text(holed));
+    CHECK(back.num_model_vertices == handed.num_model_vertices - 1);
+  }
   SECTION("paired quads with labels") {
     Model t1 = handed;
     PairReport report;
