@@ -93,14 +93,14 @@ struct Stats {
 // Stage steps. Each takes the model the previous stage handed over.
 // classify: classifies the model unless a sidecar already did.
 ClassifyReport classify_stage(Model& model, const ClassifyOptions& options);
-// quad-field: the cross-field and the size field, appended to the model's
-// stage records (replacing earlier field records).
 struct Fields {
   CrossField cross;
   SizeField size;
 };
-// The fields alone, no records (run_pipeline, which writes none).
+// The cross-field and the size field, no records (run_pipeline writes none).
 Fields compute_fields(const Model& model, const SizeOptions& size, const CrossFieldOptions& cross = {});
+// quad-field: compute_fields, appended to the model's stage records
+// (replacing earlier field records).
 Fields field_stage(Model& model, const SizeOptions& size, const CrossFieldOptions& cross = {});
 // quad-points: the points of the fields, appended to the stage records.
 PointSet points_stage(Model& model, const Fields& fields, const PointOptions& options = {},
@@ -132,9 +132,8 @@ bool keep_default_optimization_if_better(QuadModel& optimized, QuadModel paired,
 // Classify, then field, points, remesh (the frontal method), pair, smooth
 // (projected onto the classified T0), with a handoff after classify, remesh
 // and pair (where a pipe rebuilds the mesh); no stage records are formatted,
-// as nothing in between is written. Fills
-// stats (times, counts) but not the quality, which the caller measures when it
-// wants it.
+// as nothing in between is written. Fills stats (times, counts) but not the
+// quality, which the caller measures when it wants it.
 QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats);
 
 // The stats JSON of DESIGN.md.
