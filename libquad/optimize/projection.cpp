@@ -83,10 +83,15 @@ Vec3 T0Projector::onto_surface(const Vec3& p, int surface, int& hint) const {
   return closest(trees_->surfaces, surface, "surface", p, hint);
 }
 
-double T0Projector::quad_offset(const std::array<Vec3, 4>& corners, int surface, int& hint, double floor) const {
+double T0Projector::quad_offset(const std::array<Vec3, 4>& corners, int surface, int& hint, double floor,
+                                SampleTriangles& found) const {
   double offset = floor;
+  int i = 0;
   auto sample = [&](const Vec3& p) {
-    if (triangle_distance(p, surface, hint) > offset) offset = std::max(offset, (onto_surface(p, surface, hint) - p).norm());
+    int& known = found[i++];
+    if (triangle_distance(p, surface, hint) <= offset || triangle_distance(p, surface, known) <= offset) return;
+    offset = std::max(offset, (onto_surface(p, surface, hint) - p).norm());
+    known = hint;
   };
   for (int k = 0; k < 2; ++k) {
     sample(0.5 * (corners[k] + corners[k + 2]));

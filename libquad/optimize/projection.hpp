@@ -37,8 +37,12 @@ class T0Projector {
   // `hint` as in onto_surface. The result is the larger of that distance and
   // `floor` (the callers tell apart only distances beyond a bound): a sample
   // no farther than the running maximum from the hint triangle
-  // (triangle_distance) goes without a search.
-  double quad_offset(const std::array<Vec3, 4>& corners, int surface, int& hint, double floor) const;
+  // (triangle_distance), or from the triangle `found` holds for it, goes
+  // without a search. `found` keeps the triangle of each sample's search:
+  // for a quad measured again after a small move, a close bound.
+  using SampleTriangles = std::array<int, 6>;
+  double quad_offset(const std::array<Vec3, 4>& corners, int surface, int& hint, double floor,
+                     SampleTriangles& found) const;
   // The distance of p to the t0 triangle `triangle` when that is one of
   // `surface`, else infinity: onto_surface from that hint tests it first, so
   // its point is no farther, to the last bit (an upper bound without search).

@@ -245,13 +245,14 @@ class Regularizer {
   // the regions of the tries hold a few of the faces.
   double offset(FaceHandle f) {
     reference_normal(f);
-    FaceT0::Entry& now = face_t0(f).now;
+    FaceT0& t = face_t0(f);
+    FaceT0::Entry& now = t.now;
     if (!now.known) return 0;  // a surface T0 lacks
     if (now.offset < 0) {
       const Quad q = quad(f);
       int hint = now.triangle;
       now.offset = projector_.quad_offset({mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3])},
-                                          quads_.surface(f), hint, offset_allowance_);
+                                          quads_.surface(f), hint, offset_allowance_, t.samples);
     }
     return now.offset;
   }
@@ -336,6 +337,7 @@ class Regularizer {
     };
     int triangle = -1;
     Entry now, before;
+    T0Projector::SampleTriangles samples{-1, -1, -1, -1, -1, -1};  // see quad_offset
   };
   FaceT0& face_t0(FaceHandle f) {
     if (f.idx() >= static_cast<int>(face_t0_.size())) face_t0_.resize(mesh_.n_faces());

@@ -343,8 +343,10 @@ class Smoother {
   double face_offset(FaceHandle f, int surface, double floor) const {
     const Quad q = quad(f);
     int hint = face_hints_[f.idx()];  // a trial: the face's own hint stays
+    if (f.idx() >= static_cast<int>(sample_triangles_.size()))
+      sample_triangles_.resize(mesh_.n_faces(), {-1, -1, -1, -1, -1, -1});
     return projector_.quad_offset({mesh_.point(q[0]), mesh_.point(q[1]), mesh_.point(q[2]), mesh_.point(q[3])}, surface,
-                                  hint, floor);
+                                  hint, floor, sample_triangles_[f.idx()]);
   }
   // The distance of p to quad f: the farther of its two splits' distances.
   double quad_distance(const Vec3& p, FaceHandle f) const {
@@ -456,6 +458,8 @@ class Smoother {
   std::vector<int> face_hints_;   // per face: t0 triangle nearest its centroid
   std::vector<double> offsets_;   // per face: distance of its centroid to T0
   std::vector<std::optional<Vec3>> projected_;  // per face: the centroid offsets_ and face_hints_ are for
+  // per face: the T0 triangles its samples last found, bounds only (a cache, hence mutable)
+  mutable std::vector<T0Projector::SampleTriangles> sample_triangles_;
   std::vector<Vec3> witnesses_;   // T0 vertices, one per model vertex (fit_far_quads)
   std::vector<std::vector<int>> held_;  // per face: the witnesses it holds
   std::map<int, double> orientation_;  // per surface: +1 or -1
