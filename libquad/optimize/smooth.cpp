@@ -332,9 +332,14 @@ class Smoother {
       if (projector_.has_surface(surface)) offset = face_offset(f, surface, offset);
       if (offset > limit) return offset;
     }
+    // A witness within the running maximum of one of the faces (its holder
+    // first, likely the nearest) cannot raise it: the others go unmeasured.
     for (FaceHandle f : faces)
       for (int w : held_[f.idx()]) {
-        offset = std::max(offset, nearest_quad(witnesses_[w], faces).second);
+        double nearest = quad_distance(witnesses_[w], f);
+        for (auto g = faces.begin(); nearest > offset && g != faces.end(); ++g)
+          nearest = std::min(nearest, quad_distance(witnesses_[w], *g));
+        offset = std::max(offset, nearest);
         if (offset > limit) return offset;
       }
     return offset;
