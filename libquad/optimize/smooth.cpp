@@ -202,9 +202,16 @@ class Smoother {
     Vec3 reference(0, 0, 0);
     if (projector_.has_surface(surface)) {
       int& h = face_hints_[f.idx()];
-      // A first search starts at the triangle of a neighbour (see project()).
-      for (auto g = mesh_.ff_begin(f); h < 0 && g.is_valid(); ++g)
-        if (g->idx() < static_cast<int>(face_hints_.size()) && quads_.surface(*g) == surface) h = face_hints_[g->idx()];
+      // A first search starts at the triangle of the first neighbour by
+      // handle that has one (see project()).
+      if (h < 0) {
+        FaceHandle first;
+        for (auto g : mesh_.ff_range(f))
+          if (g.idx() < static_cast<int>(face_hints_.size()) && face_hints_[g.idx()] >= 0 &&
+              quads_.surface(g) == surface && (!first.is_valid() || g < first))
+            first = g;
+        if (first.is_valid()) h = face_hints_[first.idx()];
+      }
       // A centroid projected last time lands on the same triangle again (the
       // search from it finds nothing strictly nearer): only moved ones are.
       const Vec3 c = centroid(f);
@@ -402,10 +409,16 @@ class Smoother {
   Vec3 project(VertexHandle v, const Mobility& m, const Vec3& p) {
     if (m.freedom == Freedom::Curve) return projector_.onto_curve(p, m.id, hint(v));
     int& h = hint(v);
-    // A first search starts at the triangle of a face at v (a box search
-    // around it instead of a nearest-boxes one).
-    for (auto f = mesh_.vf_begin(v); h < 0 && f.is_valid(); ++f)
-      if (f->idx() < static_cast<int>(face_hints_.size())) h = face_hints_[f->idx()];
+    // A first search starts at the triangle of v's first face by handle (a
+    // box search around it instead of a nearest-boxes one; not by the
+    // halfedge order, which differs between a mesh read back from a file and
+    // the one the pipeline holds).
+    if (h < 0) {
+      FaceHandle first;
+      for (auto f : mesh_.vf_range(v))
+        if (!first.is_valid() || f < first) first = f;
+      if (first.is_valid() && first.idx() < static_cast<int>(face_hints_.size())) h = face_hints_[first.idx()];
+    }
     return projector_.onto_surface(p, m.id, h);
   }
   // Moves v (all copies) to the projection of p if the sj rule allows it.
