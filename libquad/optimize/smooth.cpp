@@ -487,7 +487,7 @@ class Smoother {
   double closeness_ = 0;               // options_.max_offset_rel times T0's bounding-box diagonal
   double fit_allowance_ = 0;           // options_.fit_offset_rel times T0's bounding-box diagonal
   long evaluations_ = 0;               // quads measured by tangle_at so far
-  long work_budget_ = 0;               // evaluations after which the steps that only raise valid quads stop
+  long work_budget_ = 0;               // evaluations after which only tangles are worked on
   long tick_ = 0;
   bool topology_changed_ = false;
 };
@@ -798,10 +798,11 @@ void Smoother::untangle(bool valid_only) {
     if (vertices.empty()) return;
     int moves = 0;
     for (VertexHandle v : vertices) {
-      if (valid_only) {
-        if (out_of_work()) return;
+      // Out of work, only tangles are still optimised.
+      if (valid_only && out_of_work()) return;
+      if (valid_only || out_of_work()) {
         const Tangle around = tangle(faces_around(v));
-        if (around.inverted + around.folded > 0) continue;
+        if ((around.inverted + around.folded > 0) == valid_only) continue;
       }
       moves += optimize_vertex(v);
     }
@@ -1050,8 +1051,10 @@ void Smoother::split_low_quads() {
   std::vector<FaceHandle> low;
   for (auto f : mesh_.faces())
     if (face_sj(f) < options_.sj_floor) low.push_back(f);
+  // Out of work, only flat and inverted quads are still split.
   for (FaceHandle f : low)
-    if (!mesh_.status(f).deleted() && face_sj(f) < options_.sj_floor) report_.inner_splits += try_inner_quad_split(f);
+    if (!mesh_.status(f).deleted() && face_sj(f) < (out_of_work() ? kFlatSj : options_.sj_floor))
+      report_.inner_splits += try_inner_quad_split(f);
 }
 
 // Moves `movers` to the centres of their neighbours (in turn), optimises

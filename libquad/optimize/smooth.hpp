@@ -28,10 +28,10 @@ struct SmoothOptions {
   int untangle_rounds = 10;   // optimisation rounds over the vertices of quads below sj_floor
   double collapse_below = 0.05;  // a quad tangled or below this sj may go by a diagonal
                                  // collapse, kept when it raises the local minimum
-  int work_per_quad = 1000;  // quad evaluations per quad of the input mesh after which the
-                             // steps that only raise valid quads (the jumps and optimisation
-                             // of low quads, the fit) stop: the dev models spend at most 470,
-                             // a needle far thinner than the size, nearly all low, 24000
+  int work_per_quad = 1000;  // quad evaluations per quad of the input mesh after which only
+                             // tangles (quads inverted or folded over T0) are still worked on:
+                             // the dev models spend at most 470, a needle far thinner than
+                             // the size, nearly all low, 24000
 };
 
 struct SmoothReport {

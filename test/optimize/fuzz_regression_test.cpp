@@ -42,8 +42,8 @@ TEST_CASE("a tiny closed surface meshes through repairs that are undone", "[smoo
 
 // A tetrahedron 500 long on a base of 3, meshed at 51: nearly every quad is
 // below the floor, and each round of jumps raised them a little, so the
-// smoothing measured 24000 quads per quad (10 s under the sanitizers). The
-// steps that only raise valid quads now stop at work_per_quad.
+// smoothing measured 24000 quads per quad (10 s under the sanitizers). After
+// work_per_quad, only tangles are worked on.
 TEST_CASE("smoothing a needle whose quads are nearly all low does bounded work", "[smooth][fuzz]") {
   Model model = read_corpus_off("needle-tetrahedron");
   classify_stage(model, {});
@@ -57,9 +57,9 @@ TEST_CASE("smoothing a needle whose quads are nearly all low does bounded work",
   SmoothOptions options;
   SmoothReport report;
   smooth_quads(quads, t0, options, &report);
-  // The budget, and the untangling before it (twice the budget here); without
-  // the budget, 5.6 million.
-  CHECK(report.evaluations <= 4L * options.work_per_quad * faces);
+  // The budget, and the last search that crossed it; without the budget,
+  // 5.6 million.
+  CHECK(report.evaluations <= 2L * options.work_per_quad * faces);
   CHECK(report.inverted_after == 0);
   for (auto f : quads.mesh.faces()) {
     REQUIRE(quads.mesh.valence(f) == 4);
