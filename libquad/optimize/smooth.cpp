@@ -439,6 +439,16 @@ class Smoother {
     const int a = mesh_.from_vertex_handle(h).idx(), b = mesh_.to_vertex_handle(h).idx();
     return {std::min(a, b), std::max(a, b)};
   }
+  // Whether three sides of f lie on one curve (all its corners on it).
+  bool caps_curve(FaceHandle f) const {
+    std::array<int, 4> ids;
+    int n = 0;
+    for (auto h : mesh_.fh_range(f))
+      if (quads_.is_curve(mesh_.edge_handle(h))) ids[n++] = quads_.curve(mesh_.edge_handle(h));
+    for (int i = 0; i < n; ++i)
+      if (std::count(ids.begin(), ids.begin() + n, ids[i]) >= 3) return true;
+    return false;
+  }
   bool splits_fan(HalfedgeHandle h) const {
     return mesh_.is_boundary(mesh_.edge_handle(h)) || quads_.is_curve(mesh_.edge_handle(h));
   }
@@ -1253,6 +1263,18 @@ bool Smoother::try_diagonal_collapse(FaceHandle f, VertexHandle gone, bool with_
       return false;
     }
     merges.emplace_back(pair_quads, merged_quad);
+  }
+  // No quad may end with all its corners on one curve: on a straight curve it
+  // is flat whichever way they slide (part.msh at 1e6 scale).
+  std::vector<FaceHandle> changed_faces = faces_around(kept);
+  for (const auto& merge : merges) changed_faces.push_back(face_from(merge.second[0], merge.second[1]));
+  if (std::any_of(changed_faces.begin(), changed_faces.end(), [&](FaceHandle g) { return caps_curve(g); })) {
+    if (!undo()) {
+      drop_isolated();
+      return true;
+    }
+    for (FaceHandle g : faces_around(kept)) set_reference_normal(g);
+    return false;
   }
 
   const std::vector<FaceHandle> merged = faces_around(kept);
