@@ -43,9 +43,16 @@ foreach(dir ${test_dirs})
 endforeach()
 
 # The reduced stress run (bench/stress runs the full one): the bundled models
-# under every move and scaling, each run all-quad and valid. Open: at 0.05 of
-# the diagonal the moved, tiny and huge bracket keep one inverted quad.
+# under every move and scaling, each run all-quad and valid.
 add_test(NAME stress:bundled_models
          COMMAND lq-stress --check ${PROJECT_SOURCE_DIR}/models/bracket.msh ${PROJECT_SOURCE_DIR}/models/two_blocks.msh
-                 --sizes 0.02)
+                 --sizes 0.05,0.02)
 set_tests_properties(stress:bundled_models PROPERTIES LABELS stress)
+# Stress runs that failed once, on dev models (when they are there): part.msh
+# at 1e6 scale kept a quad with three sides on one straight curve, flat.
+set(dev_models "${PROJECT_SOURCE_DIR}/../shared/models/dev")
+if(EXISTS "${dev_models}/cad_gmsh_part.msh")
+  add_test(NAME stress:dev_regressions
+           COMMAND lq-stress --check "${dev_models}/cad_gmsh_part.msh" --variants huge --sizes 0.02)
+  set_tests_properties(stress:dev_regressions PROPERTIES LABELS stress)
+endif()
