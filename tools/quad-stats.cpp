@@ -32,8 +32,14 @@ void print_table(const lq::QualityReport& r, std::ostream& out) {
       << "valence interior    " << histogram(r.valence_interior) << "  (irregular " << r.irregular_interior
       << ")\n"
       << "valence boundary    " << histogram(r.valence_boundary) << "  (irregular " << r.irregular_boundary
-      << ")\n"
-      << "non-manifold edges  " << r.nonmanifold_edges << "\n";
+      << ")\n";
+  if (std::isfinite(r.min_fan_angle)) {
+    // sj_min cannot exceed the sine of a fan narrower than a right angle.
+    out << "narrowest fan       " << fixed(r.min_fan_angle, 1) << " degrees";
+    if (r.min_fan_angle < 90) out << "  (sj_min at most " << fixed(std::sin(r.min_fan_angle * M_PI / 180)) << ")";
+    out << "\n";
+  }
+  out << "non-manifold edges  " << r.nonmanifold_edges << "\n";
   if (std::isfinite(r.hausdorff))
     out << "hausdorff           " << r.hausdorff << "  (relative " << fixed(r.hausdorff_rel, 6) << ")\n";
   out << "surface  faces  euler  loops\n";

@@ -51,6 +51,7 @@ class FanCuts {
 struct VertexRegularity {
   bool interior = true;
   bool regular = true;
+  double min_fan_angle = std::numeric_limits<double>::infinity();  // radians, over its fans
 };
 
 // Walks the outgoing halfedges of v in order (h -> opposite(prev(h))), starting
@@ -67,6 +68,7 @@ VertexRegularity judge_vertex(const PolyMesh& mesh, VertexHandle v, const FanCut
   auto close_fan = [&] {
     if (fan_faces > 0 && fan_faces != std::max(1, static_cast<int>(std::lround(fan_angle / (M_PI / 2)))))
       result.regular = false;
+    if (fan_faces > 0) result.min_fan_angle = std::min(result.min_fan_angle, fan_angle);
     fan_faces = 0;
     fan_angle = 0;
   };
@@ -99,6 +101,8 @@ void measure_valence(const QuadModel& model, double feature_angle, QualityReport
     } else {
       ++report.valence_boundary[valence];
       report.irregular_boundary += !r.regular;
+      const double degrees = r.min_fan_angle * 180 / M_PI;
+      if (!(report.min_fan_angle <= degrees)) report.min_fan_angle = degrees;
     }
   }
 }
@@ -195,7 +199,7 @@ std::string quality_json_fields(const QualityReport& r) {
       << ", \"irregular_interior\": " << r.irregular_interior
       << ", \"irregular_boundary\": " << r.irregular_boundary
       << ", \"hausdorff_rel\": " << json_number(r.hausdorff_rel)
-      << ", \"interior_vertices\": " << r.interior_vertices();
+      << ", \"interior_vertices\": " << r.interior_vertices() << ", \"min_fan_angle\": " << json_number(r.min_fan_angle);
   return out.str();
 }
 

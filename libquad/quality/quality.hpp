@@ -96,6 +96,10 @@ struct QualityReport {
   std::map<int, int> valence_interior;  // edge valence -> interior vertex copies
   std::map<int, int> valence_boundary;  // edge valence -> other vertex copies
   int irregular_interior = 0, irregular_boundary = 0;
+  // The narrowest fan (degrees; undefined without cuts): a quad in it has a
+  // corner no wider, so below 90 degrees its sine bounds sj_min. Where curves
+  // meet at a sharp corner of T0, no mesh that keeps them does better.
+  double min_fan_angle = kUndefined;
   int interior_vertices() const {
     int n = 0;
     for (const auto& [valence, copies] : valence_interior) n += copies;
@@ -118,7 +122,7 @@ QualityReport measure_quality(const QuadModel& model, const Model& reference,
 // key order: "sj_min": .., "sj_mean": .., "sj_p01": .., "inverted": ..,
 // "irregular_interior": .., "irregular_boundary": .., "hausdorff_rel": ..
 // (undefined values are null), then "interior_vertices" (the count the
-// irregular share is taken of).
+// irregular share is taken of) and "min_fan_angle".
 std::string quality_json_fields(const QualityReport& report);
 // The whole report as one JSON object: {"mesh": {..}, "quality": {..},
 // "valence": {..}, "surfaces": [..]}.

@@ -116,3 +116,14 @@ TEST_CASE("a feature curve across a grid splits its vertices' fans", "[quality][
   CHECK(crossed.valence_interior == std::map<int, int>{{4, 4}});
   CHECK(crossed.irregular_boundary == 0);
 }
+
+TEST_CASE("the narrowest fan bounds the minimum scaled Jacobian", "[quality][valence]") {
+  // The triangle's corners hold one quad each in 60 degrees: no quad there can
+  // beat sin 60.
+  const QualityReport triangle = measure_quality(build_model<PolyMesh>(polygon_of_quads(3)));
+  CHECK(triangle.min_fan_angle == Approx(60));
+  CHECK(triangle.sj_min <= std::sin(M_PI / 3) + 1e-12);
+  const QualityReport grid = measure_quality(build_model<PolyMesh>(test::pair_triangles(shapes::square(5))));
+  CHECK(grid.min_fan_angle == Approx(90));
+  CHECK(grid.sj_min == Approx(1));
+}
