@@ -35,11 +35,16 @@ class FanCuts {
   }
   bool cuts(HalfedgeHandle h) const {
     const PolyMesh& mesh = model_.mesh;
+    if (cuts_model(h)) return true;
+    const FaceHandle f = mesh.face_handle(h), g = mesh.opposite_face_handle(h);
+    return !normals_.empty() && OpenMesh::dot(normals_[f.idx()], normals_[g.idx()]) < cos_feature_;
+  }
+  // A cut that every mesh of the model has: a boundary, a curve, a surface change.
+  bool cuts_model(HalfedgeHandle h) const {
+    const PolyMesh& mesh = model_.mesh;
     const EdgeHandle e = mesh.edge_handle(h);
     if (mesh.is_boundary(e) || model_.is_curve(e)) return true;
-    const FaceHandle f = mesh.face_handle(h), g = mesh.opposite_face_handle(h);
-    if (model_.surface(f) != model_.surface(g)) return true;
-    return !normals_.empty() && OpenMesh::dot(normals_[f.idx()], normals_[g.idx()]) < cos_feature_;
+    return model_.surface(mesh.face_handle(h)) != model_.surface(mesh.opposite_face_handle(h));
   }
 
  private:
@@ -51,7 +56,7 @@ class FanCuts {
 struct VertexRegularity {
   bool interior = true;
   bool regular = true;
-  double min_fan_angle = std::numeric_limits<double>::infinity();  // radians, over its fans
+  double min_fan_angle = std::numeric_limits<double>::infinity();  // radians, over its fans between model cuts
 };
 
 // Walks the outgoing halfedges of v in order (h -> opposite(prev(h))), starting
@@ -65,17 +70,20 @@ VertexRegularity judge_vertex(const PolyMesh& mesh, VertexHandle v, const FanCut
   VertexRegularity result{false, true};
   int fan_faces = 0;
   double fan_angle = 0;
-  auto close_fan = [&] {
+  HalfedgeHandle fan_start = start;
+  auto close_fan = [&](HalfedgeHandle end) {
     if (fan_faces > 0 && fan_faces != std::max(1, static_cast<int>(std::lround(fan_angle / (M_PI / 2)))))
       result.regular = false;
-    if (fan_faces > 0) result.min_fan_angle = std::min(result.min_fan_angle, fan_angle);
+    if (fan_faces > 0 && cuts.cuts_model(fan_start) && cuts.cuts_model(end))
+      result.min_fan_angle = std::min(result.min_fan_angle, fan_angle);
     fan_faces = 0;
     fan_angle = 0;
+    fan_start = end;
   };
   const Vec3& p = mesh.point(v);
   HalfedgeHandle h = start;
   for (std::size_t step = 0, n = mesh.valence(v); step < n; ++step) {
-    if (step > 0 && cuts.cuts(h)) close_fan();
+    if (step > 0 && cuts.cuts(h)) close_fan(h);
     if (!mesh.is_boundary(h)) {
       const HalfedgeHandle in = mesh.prev_halfedge_handle(h);
       fan_angle += angle_between(mesh.point(mesh.to_vertex_handle(h)) - p,
@@ -84,7 +92,7 @@ VertexRegularity judge_vertex(const PolyMesh& mesh, VertexHandle v, const FanCut
     }
     h = mesh.opposite_halfedge_handle(mesh.prev_halfedge_handle(h));
   }
-  close_fan();
+  close_fan(start);
   return result;
 }
 

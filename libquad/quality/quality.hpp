@@ -96,9 +96,10 @@ struct QualityReport {
   std::map<int, int> valence_interior;  // edge valence -> interior vertex copies
   std::map<int, int> valence_boundary;  // edge valence -> other vertex copies
   int irregular_interior = 0, irregular_boundary = 0;
-  // The narrowest fan (degrees; undefined without cuts): a quad in it has a
-  // corner no wider, so below 90 degrees its sine bounds sj_min. Where curves
-  // meet at a sharp corner of T0, no mesh that keeps them does better.
+  // The narrowest fan between two curves, boundaries or surface changes
+  // (degrees; undefined without one): a quad in it has a corner no wider, so
+  // below 90 degrees its sine bounds sj_min. Where curves meet at a sharp
+  // corner of T0, no mesh that keeps them does much better.
   double min_fan_angle = kUndefined;
   int interior_vertices() const {
     int n = 0;
