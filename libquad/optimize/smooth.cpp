@@ -809,7 +809,10 @@ void Smoother::untangle(bool valid_only) {
     int moves = 0;
     for (VertexHandle v : vertices) {
       // Out of work, only tangles are still optimised.
-      if (valid_only && out_of_work()) return;
+      if (valid_only && out_of_work()) {
+        report_.vertices_untangled += moves;
+        return;
+      }
       if (valid_only || out_of_work()) {
         const Tangle around = tangle(faces_around(v));
         if ((around.inverted + around.folded > 0) == valid_only) continue;
@@ -1135,6 +1138,10 @@ void Smoother::jump_out_of_tangles(bool low) {
       // Low quads among tangles are left alone: there a jump that raises the
       // minimum around one corner took the place of moves that raised it
       // more (cow: 0.033 -> 0.0038).
+      if (low && out_of_work()) {
+        report_.vertices_untangled += jumps;
+        return;
+      }
       if (low) {
         std::set<FaceHandle> region;
         for (VertexHandle v : movers)
@@ -1146,7 +1153,6 @@ void Smoother::jump_out_of_tangles(bool low) {
         if (!changed_since) continue;
         const Tangle around = tangle(std::vector<FaceHandle>(region.begin(), region.end()));
         if (around.inverted + around.folded > 0) continue;
-        if (out_of_work()) return;
       }
       if (movers.size() > 1 && try_jump(movers)) {
         ++jumps;
@@ -1249,35 +1255,33 @@ bool Smoother::try_diagonal_collapse(FaceHandle f, VertexHandle gone, bool with_
       if (!mesh_.halfedge_handle(v).is_valid()) mesh_.delete_vertex(v, false);
     mesh_.delete_vertex(gone, false);
   };
-  for (VertexHandle side : doublets) {
-    std::array<FaceHandle, 2> pair;
-    Quad merged_quad;
-    const std::vector<Quad> pair_quads = doublet(side, pair, merged_quad) ? std::vector<Quad>{quad(pair[0]), quad(pair[1])}
-                                                                         : std::vector<Quad>{};
-    if (pair_quads.empty() || replace_faces({pair[0], pair[1]}, {merged_quad}, surface).empty()) {
-      if (!undo()) {
-        drop_isolated();
-        return true;
-      }
-      for (FaceHandle g : faces_around(kept)) set_reference_normal(g);
-      return false;
-    }
-    merges.emplace_back(pair_quads, merged_quad);
-  }
-  // No quad may end with all its corners on one curve: on a straight curve it
-  // is flat whichever way they slide (part.msh at 1e6 scale).
-  std::vector<FaceHandle> changed_faces = faces_around(kept);
-  for (const auto& merge : merges) changed_faces.push_back(face_from(merge.second[0], merge.second[1]));
-  if (std::any_of(changed_faces.begin(), changed_faces.end(), [&](FaceHandle g) { return caps_curve(g); })) {
+  // Gives the collapse up: the old faces back, or, when they do not fit, the
+  // collapse kept. Returns whether it is kept.
+  auto give_up = [&] {
     if (!undo()) {
       drop_isolated();
       return true;
     }
     for (FaceHandle g : faces_around(kept)) set_reference_normal(g);
     return false;
+  };
+  for (VertexHandle side : doublets) {
+    std::array<FaceHandle, 2> pair;
+    Quad merged_quad;
+    const std::vector<Quad> pair_quads = doublet(side, pair, merged_quad) ? std::vector<Quad>{quad(pair[0]), quad(pair[1])}
+                                                                         : std::vector<Quad>{};
+    if (pair_quads.empty() || replace_faces({pair[0], pair[1]}, {merged_quad}, surface).empty()) return give_up();
+    merges.emplace_back(pair_quads, merged_quad);
   }
-
+  // No quad may end with all its corners on one curve: on a straight curve it
+  // is flat whichever way they slide (part.msh at 1e6 scale).
   const std::vector<FaceHandle> merged = faces_around(kept);
+  const auto caps = [&](FaceHandle g) { return caps_curve(g); };
+  if (std::any_of(merged.begin(), merged.end(), caps) ||
+      std::any_of(merges.begin(), merges.end(),
+                  [&](const auto& merge) { return caps(face_from(merge.second[0], merge.second[1])); }))
+    return give_up();
+
   const Mobility m = mobility(kept);
   constexpr int kRounds = 3;
   if (m.freedom != Freedom::Fixed) {
@@ -1323,11 +1327,7 @@ bool Smoother::try_diagonal_collapse(FaceHandle f, VertexHandle gone, bool with_
     touch(v);
     ++place;
   }
-  if (!undo()) {  // kept: the old faces do not fit back
-    drop_isolated();
-    return true;
-  }
-  for (FaceHandle g : faces_around(kept)) set_reference_normal(g);
+  if (give_up()) return true;
   for (FaceHandle g : wide_merged)
     if (!mesh_.status(g).deleted()) set_reference_normal(g);
   return false;
