@@ -36,7 +36,7 @@ void print_table(const lq::QualityReport& r, std::ostream& out) {
   if (std::isfinite(r.min_fan_angle)) {
     // sj_min cannot exceed the sine of a fan narrower than a right angle.
     out << "narrowest fan       " << fixed(r.min_fan_angle, 1) << " degrees";
-    if (r.min_fan_angle < 90) out << "  (sj_min at most " << fixed(std::sin(r.min_fan_angle * M_PI / 180)) << ")";
+    if (r.min_fan_angle < 90) out << "  (sj_min at most " << fixed(r.sj_bound()) << ")";
     out << "\n";
   }
   out << "non-manifold edges  " << r.nonmanifold_edges << "\n";

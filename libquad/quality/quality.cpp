@@ -109,8 +109,8 @@ void measure_valence(const QuadModel& model, double feature_angle, QualityReport
     } else {
       ++report.valence_boundary[valence];
       report.irregular_boundary += !r.regular;
-      const double degrees = r.min_fan_angle * 180 / M_PI;
-      if (!(report.min_fan_angle <= degrees)) report.min_fan_angle = degrees;
+      const double degrees = r.min_fan_angle * 180 / M_PI;  // infinite without a fan between model cuts
+      if (std::isfinite(degrees) && !(report.min_fan_angle <= degrees)) report.min_fan_angle = degrees;
     }
   }
 }
@@ -207,7 +207,8 @@ std::string quality_json_fields(const QualityReport& r) {
       << ", \"irregular_interior\": " << r.irregular_interior
       << ", \"irregular_boundary\": " << r.irregular_boundary
       << ", \"hausdorff_rel\": " << json_number(r.hausdorff_rel)
-      << ", \"interior_vertices\": " << r.interior_vertices() << ", \"min_fan_angle\": " << json_number(r.min_fan_angle);
+      << ", \"interior_vertices\": " << r.interior_vertices() << ", \"min_fan_angle\": " << json_number(r.min_fan_angle)
+      << ", \"sj_bound\": " << json_number(r.sj_bound());
   return out.str();
 }
 

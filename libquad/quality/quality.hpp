@@ -3,6 +3,7 @@
 // non-manifold edges, and the two-sided Hausdorff distance to the input T0.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <limits>
 #include <map>
@@ -101,6 +102,11 @@ struct QualityReport {
   // below 90 degrees its sine bounds sj_min. Where curves meet at a sharp
   // corner of T0, no mesh that keeps them does much better.
   double min_fan_angle = kUndefined;
+  // The sine of min_fan_angle below 90 degrees, else 1 (undefined with it).
+  double sj_bound() const {
+    if (!std::isfinite(min_fan_angle)) return kUndefined;
+    return min_fan_angle < 90 ? std::sin(min_fan_angle * M_PI / 180) : 1.0;
+  }
   int interior_vertices() const {
     int n = 0;
     for (const auto& [valence, copies] : valence_interior) n += copies;
@@ -123,7 +129,7 @@ QualityReport measure_quality(const QuadModel& model, const Model& reference,
 // key order: "sj_min": .., "sj_mean": .., "sj_p01": .., "inverted": ..,
 // "irregular_interior": .., "irregular_boundary": .., "hausdorff_rel": ..
 // (undefined values are null), then "interior_vertices" (the count the
-// irregular share is taken of) and "min_fan_angle".
+// irregular share is taken of), "min_fan_angle" and "sj_bound".
 std::string quality_json_fields(const QualityReport& report);
 // The whole report as one JSON object: {"mesh": {..}, "quality": {..},
 // "valence": {..}, "surfaces": [..]}.

@@ -86,7 +86,7 @@ TEST_CASE("JSON output has DESIGN.md's quality keys in order", "[quality][report
   r.valence_interior = {{3, 2}, {4, 7}, {5, 1}};
   CHECK(quality_json_fields(r) ==
         "\"sj_min\": 0.5, \"sj_mean\": 0.75, \"sj_p01\": 0.625, \"inverted\": 2, \"irregular_interior\": 3, "
-        "\"irregular_boundary\": 4, \"hausdorff_rel\": null, \"interior_vertices\": 10, \"min_fan_angle\": null");
+        "\"irregular_boundary\": 4, \"hausdorff_rel\": null, \"interior_vertices\": 10, \"min_fan_angle\": null, \"sj_bound\": null");
   r.faces_by_size = {{4, 10}, {3, 1}};
   r.surfaces = {SurfaceTopology{0, 11, 20, 10, 1}};
   const std::string json = to_json(r);

@@ -122,8 +122,10 @@ TEST_CASE("the narrowest fan bounds the minimum scaled Jacobian", "[quality][val
   // beat sin 60.
   const QualityReport triangle = measure_quality(build_model<PolyMesh>(polygon_of_quads(3)));
   CHECK(triangle.min_fan_angle == Approx(60));
-  CHECK(triangle.sj_min <= std::sin(M_PI / 3) + 1e-12);
+  CHECK(triangle.sj_bound() == Approx(std::sin(M_PI / 3)));
+  CHECK(triangle.sj_min <= triangle.sj_bound() + 1e-12);
   const QualityReport grid = measure_quality(build_model<PolyMesh>(test::pair_triangles(shapes::square(5))));
   CHECK(grid.min_fan_angle == Approx(90));
+  CHECK(grid.sj_bound() == Approx(1));
   CHECK(grid.sj_min == Approx(1));
 }
