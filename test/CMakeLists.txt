@@ -6,6 +6,9 @@ target_link_libraries(lq_catch_main PUBLIC Catch2::Catch2)
 # Catch2's std::regex use trips GCC 12's false maybe-uninitialized under the sanitizers.
 target_compile_options(lq_catch_main PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 
+# The public dev models, beside the project; tests on them skip when they are absent.
+set(dev_models "${PROJECT_SOURCE_DIR}/../shared/models/dev")
+
 # Every test/<module>/ folder is one test executable test_<module> (test/e2e
 # runs the whole pipeline and the tools).
 file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
@@ -31,7 +34,7 @@ foreach(dir ${test_dirs})
   target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_${module} PRIVATE
     LQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    LQ_DEV_MODELS="${PROJECT_SOURCE_DIR}/../shared/models/dev"
+    LQ_DEV_MODELS="${dev_models}"
     LQ_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   # Unit tests run everywhere, also under the sanitizers; e2e runs the tools on whole models.
   if(module STREQUAL "e2e")
@@ -50,7 +53,6 @@ add_test(NAME stress:bundled_models
 set_tests_properties(stress:bundled_models PROPERTIES LABELS stress)
 # Stress runs that failed once, on dev models (when they are there): part.msh
 # at 1e6 scale kept a quad with three sides on one straight curve, flat.
-set(dev_models "${PROJECT_SOURCE_DIR}/../shared/models/dev")
 if(EXISTS "${dev_models}/cad_gmsh_part.msh")
   add_test(NAME stress:dev_regressions
            COMMAND lq-stress --check "${dev_models}/cad_gmsh_part.msh" --variants huge --sizes 0.02)
