@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <limits>
 #include <map>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -57,8 +58,9 @@ struct Candidate {
 
 class Regularizer {
  public:
-  Regularizer(QuadModel& quads, const Model& t0, const RegularizeOptions& options, RegularizeReport& report)
-      : quads_(quads), mesh_(quads.mesh), projector_(t0), options_(options), report_(report) {
+  Regularizer(QuadModel& quads, const Model& t0, const T0Projector& projector, const RegularizeOptions& options,
+              RegularizeReport& report)
+      : quads_(quads), mesh_(quads.mesh), projector_(projector), options_(options), report_(report) {
     for (auto f : mesh_.faces())
       if (mesh_.valence(f) != 4)
         throw InputError("regularize: face " + std::to_string(f.idx()) + " has " +
@@ -157,6 +159,19 @@ class Regularizer {
   void remove_face(FaceHandle f) {
     for (auto v : mesh_.fv_range(f)) --face_count_[v.idx()];
     mesh_.delete_face(f, false);
+  }
+  // The halfedge a -> b, invalid when there is none: OpenMesh's
+  // find_halfedge, walked with the kernel's inline calls (the candidates ask
+  // it for every diagonal).
+  HalfedgeHandle halfedge(VertexHandle a, VertexHandle b) const {
+    const HalfedgeHandle first = mesh_.halfedge_handle(a);
+    if (!first.is_valid()) return first;
+    HalfedgeHandle h = first;
+    do {
+      if (mesh_.to_vertex_handle(h) == b) return h;
+      h = mesh_.next_halfedge_handle(mesh_.opposite_halfedge_handle(h));
+    } while (h != first);
+    return HalfedgeHandle();
   }
   HalfedgeHandle outgoing(VertexHandle v, FaceHandle f) const {
     for (auto h : mesh_.fh_range(f))
@@ -408,7 +423,7 @@ class Regularizer {
 
   QuadModel& quads_;
   PolyMesh& mesh_;
-  const T0Projector projector_;
+  const T0Projector& projector_;
   const RegularizeOptions& options_;
   RegularizeReport& report_;
   std::vector<int> hints_;       // per vertex: t0 triangle of its last projection
@@ -470,7 +485,7 @@ void Regularizer::candidates_at(VertexHandle v, std::vector<Candidate>& out) con
       if (!can_lose_face(H[0], q) || !can_lose_face(H[3], q)) continue;
       const int lose = fan(H[0], q).delta(-1) + fan(H[3], q).delta(-1);
       for (int k : {1, 2}) {
-        if (mesh_.find_halfedge(H[k], H[k + 3]).is_valid()) continue;
+        if (halfedge(H[k], H[k + 3]).is_valid()) continue;
         Candidate c(Candidate::Rotate);
         c.h = h;
         c.k = k;
@@ -482,7 +497,7 @@ void Regularizer::candidates_at(VertexHandle v, std::vector<Candidate>& out) con
     const Quad q = quad(f);
     for (int i = 0; i < 4; ++i) {
       const VertexHandle gone = q[i], kept = q[(i + 2) % 4], b = q[(i + 1) % 4], d = q[(i + 3) % 4];
-      if (!free(gone) || mesh_.find_halfedge(gone, kept).is_valid()) continue;
+      if (!free(gone) || halfedge(gone, kept).is_valid()) continue;
       if (!can_lose_face(b, f) || !can_lose_face(d, f)) continue;
       const int gone_valence = valence(gone);
       Candidate c(Candidate::Collapse);
@@ -588,7 +603,7 @@ void Regularizer::restore_moves(Edit& edit, std::size_t from) {
 
 void Regularizer::undo(Edit& edit) {
   restore_moves(edit, 0);
-  for (const Quad& q : edit.new_quads) remove_face(mesh_.face_handle(mesh_.find_halfedge(q[0], q[1])));
+  for (const Quad& q : edit.new_quads) remove_face(mesh_.face_handle(halfedge(q[0], q[1])));
   const std::vector<FaceHandle> restored = add_quads(edit.old_quads, edit.old_surfaces, edit.seed, edit.marks);
   if (restored.empty()) throw MeshingError("regularize: an undone operation could not restore its faces");
   for (std::size_t i = 0; i < restored.size(); ++i) face_t0(restored[i]) = edit.old_t0[i];
@@ -686,7 +701,7 @@ bool Regularizer::perform(const Candidate& c, Edit& edit, std::vector<VertexHand
       const VertexHandle kept = q[(c.gone + 2) % 4];
       // A neighbour of both besides the side corners would get two edges to kept.
       for (auto w : mesh_.vv_range(gone))
-        if (w != q[(c.gone + 1) % 4] && w != q[(c.gone + 3) % 4] && mesh_.find_halfedge(kept, w).is_valid())
+        if (w != q[(c.gone + 1) % 4] && w != q[(c.gone + 3) % 4] && halfedge(kept, w).is_valid())
           return false;
       mine.assign(q.begin(), q.end());
       for (auto w : mesh_.vv_range(gone)) mine.push_back(w);
@@ -807,8 +822,8 @@ void Regularizer::count(const Candidate& c) {
 void Regularizer::resolve(Candidate& c) const {
   const auto vertex = [](int i) { return VertexHandle(i); };
   switch (c.kind) {
-    case Candidate::Rotate: c.h = mesh_.find_halfedge(vertex(c.key[2]), vertex(c.key[1])); break;
-    case Candidate::Split: c.h = mesh_.find_halfedge(vertex(c.key[1]), vertex(c.key[2])); break;
+    case Candidate::Rotate: c.h = halfedge(vertex(c.key[2]), vertex(c.key[1])); break;
+    case Candidate::Split: c.h = halfedge(vertex(c.key[1]), vertex(c.key[2])); break;
     case Candidate::Collapse:
       for (auto f : mesh_.vf_range(vertex(c.key[1]))) {
         const Quad q = quad(f);
@@ -861,11 +876,13 @@ int Regularizer::sweep() {
 
 }  // namespace
 
-RegularizeReport regularize_quads(QuadModel& quads, const Model& t0, const RegularizeOptions& options) {
+RegularizeReport regularize_quads(QuadModel& quads, const Model& t0, const RegularizeOptions& options,
+                                  const T0Projector* projector) {
   if (options.sweeps < 0 || options.relax_iterations < 0 || options.max_candidates < 0)
     throw InputError("regularize: sweeps, relax_iterations and max_candidates must be >= 0");
   RegularizeReport report;
-  Regularizer regularizer(quads, t0, options, report);
+  std::optional<T0Projector> own;
+  Regularizer regularizer(quads, t0, projector ? *projector : own.emplace(t0), options, report);
   report.irregular_before = regularizer.irregular_interior();
   report.deviation_before = regularizer.deviation();
   for (int sweep = 0; sweep < options.sweeps; ++sweep)

@@ -6,6 +6,8 @@
 
 namespace lq {
 
+class T0Projector;
+
 struct RegularizeOptions {
   int sweeps = 6;             // passes over the irregular vertices; a pass that
                               // accepts no operation ends the loop early
@@ -53,7 +55,8 @@ struct RegularizeReport {
 // mesh's minimum sj at the start); otherwise it is undone. Curve edges are never
 // touched, curve vertices never merged away, corners and curve vertices never
 // moved. Quads and T0 share surface and curve ids. Throws InputError when a
-// face is not a quad.
-RegularizeReport regularize_quads(QuadModel& quads, const Model& t0, const RegularizeOptions& options = {});
+// face is not a quad. `projector` as in smooth_quads.
+RegularizeReport regularize_quads(QuadModel& quads, const Model& t0, const RegularizeOptions& options = {},
+                                  const T0Projector* projector = nullptr);
 
 }  // namespace lq

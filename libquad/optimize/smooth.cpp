@@ -59,8 +59,9 @@ struct Mobility {
 
 class Smoother {
  public:
-  Smoother(QuadModel& quads, const Model& t0, const SmoothOptions& options, SmoothReport& report)
-      : quads_(quads), mesh_(quads.mesh), projector_(t0), options_(options), report_(report) {
+  Smoother(QuadModel& quads, const Model& t0, const T0Projector& projector, const SmoothOptions& options,
+           SmoothReport& report)
+      : quads_(quads), mesh_(quads.mesh), projector_(projector), options_(options), report_(report) {
     offset_allowance_ = options.fix_offset_rel * bbox_diagonal(t0.mesh);
     closeness_ = options.max_offset_rel * bbox_diagonal(t0.mesh);
     fit_allowance_ = options.fit_offset_rel * bbox_diagonal(t0.mesh);
@@ -83,7 +84,6 @@ class Smoother {
     for (auto f : mesh_.faces()) n += face_sj(f) <= 0;
     return n;
   }
-  bool topology_changed() const { return topology_changed_; }
   long evaluations() const { return evaluations_; }
 
   void laplacian_pass();
@@ -272,6 +272,7 @@ class Smoother {
     std::vector<std::array<Vec3, 4>> corners;
     std::vector<std::array<bool, 4>> moving;
     std::vector<Vec3> references;
+    std::size_t first = 0;  // better_at starts at the quad that ended its last call
   };
   Neighbourhood neighbourhood(VertexHandle v, const std::vector<FaceHandle>& faces) const {
     Neighbourhood n;
@@ -294,12 +295,32 @@ class Smoother {
   Tangle tangle_at(Neighbourhood& n, const Vec3& p) {
     evaluations_ += static_cast<long>(n.corners.size());
     Tangle t;
-    for (std::size_t f = 0; f < n.corners.size(); ++f) {
-      for (int i = 0; i < 4; ++i)
-        if (n.moving[f][i]) n.corners[f][i] = p;
-      t.add(n.corners[f], n.references[f]);
-    }
+    for (std::size_t f = 0; f < n.corners.size(); ++f) t.add(corners_at(n, f, p), n.references[f]);
     return t;
+  }
+  // Whether the tangle at p is better than `best`, and then that tangle in t.
+  // Each quad only makes a tangle worse (one more inverted or folded, or a
+  // lower minimum), so the first prefix of quads that is not better decides
+  // no, and the quad that ended it goes first next time (the worst one of
+  // most trials): the answer is tangle_at's, which counts the same work.
+  bool better_at(Neighbourhood& n, const Vec3& p, const Tangle& best, Tangle& t) {
+    evaluations_ += static_cast<long>(n.corners.size());
+    t = Tangle{};
+    const std::size_t size = n.corners.size();
+    for (std::size_t k = 0; k < size; ++k) {
+      const std::size_t f = (n.first + k) % size;
+      t.add(corners_at(n, f, p), n.references[f]);
+      if (!t.better_than(best)) {
+        n.first = f;
+        return false;
+      }
+    }
+    return t.better_than(best);  // no quad: as tangle_at
+  }
+  const std::array<Vec3, 4>& corners_at(Neighbourhood& n, std::size_t f, const Vec3& p) const {
+    for (int i = 0; i < 4; ++i)
+      if (n.moving[f][i]) n.corners[f][i] = p;
+    return n.corners[f];
   }
   Tangle tangle(const std::vector<FaceHandle>& faces) {
     Tangle t;
@@ -477,7 +498,7 @@ class Smoother {
 
   QuadModel& quads_;
   PolyMesh& mesh_;
-  const T0Projector projector_;
+  const T0Projector& projector_;
   const SmoothOptions& options_;
   SmoothReport& report_;
   std::vector<int> hints_;        // per quad vertex: t0 triangle (surface) or t0 edge (curve)
@@ -496,10 +517,9 @@ class Smoother {
   double offset_allowance_ = 0;        // options_.fix_offset_rel times T0's bounding-box diagonal
   double closeness_ = 0;               // options_.max_offset_rel times T0's bounding-box diagonal
   double fit_allowance_ = 0;           // options_.fit_offset_rel times T0's bounding-box diagonal
-  long evaluations_ = 0;               // quads measured by tangle_at so far
+  long evaluations_ = 0;               // quads counted by tangle_at and better_at so far
   long work_budget_ = 0;               // evaluations after which only tangles are worked on
   long tick_ = 0;
-  bool topology_changed_ = false;
 };
 
 // Corners never move; a curve vertex slides on its one curve; a vertex on two
@@ -636,8 +656,12 @@ bool Smoother::optimize_vertex(VertexHandle v) {
       const Vec3 old_point = mesh_.point(v);
       const int old_hint = hint(v);
       const Vec3 trial = project(v, m, old_point + step * d);
-      const Tangle t = tangle_at(around, trial);
-      if (t.better_than(best) && (trial - start).norm() <= radius) {
+      // A trial beyond the radius goes unmeasured but counts towards the
+      // work budget like any other.
+      Tangle t;
+      const bool inside = (trial - start).norm() <= radius;
+      if (!inside) evaluations_ += static_cast<long>(around.corners.size());
+      if (inside && better_at(around, trial, best, t)) {
         quads_.set_point(v, trial);
         const double offset = max_offset(faces, closeness_);
         if (offset > closeness_ && allowed < 0) {
@@ -869,7 +893,6 @@ std::vector<FaceHandle> Smoother::replace_faces(const std::vector<FaceHandle>& o
   std::vector<FaceHandle> added = add_quads(new_quads, std::vector<int>(new_quads.size(), surface), curve_of);
   if (added.empty() && add_quads(old_quads, old_surfaces, curve_of).empty())
     throw MeshingError("smooth: a local repair could not restore the faces it removed");
-  topology_changed_ = true;
   return added;
 }
 
@@ -1481,13 +1504,15 @@ void Smoother::fix_flat_quads(bool last) {
 
 }  // namespace
 
-void smooth_quads(QuadModel& quads, const Model& t0, const SmoothOptions& options, SmoothReport* report) {
+void smooth_quads(QuadModel& quads, const Model& t0, const SmoothOptions& options, SmoothReport* report,
+                  const T0Projector* projector) {
   if (options.iterations < 0) throw InputError("smooth: iterations must be >= 0");
   if (options.work_per_quad < 0) throw InputError("smooth: work_per_quad must be >= 0");
   SmoothReport local;
   SmoothReport& r = report ? *report : local;
   r = SmoothReport{};
-  Smoother smoother(quads, t0, options, r);
+  std::optional<T0Projector> own;
+  Smoother smoother(quads, t0, projector ? *projector : own.emplace(t0), options, r);
   r.sj_min_before = smoother.global_min_sj();
   if (options.cleanup) {
     smoother.merge_doublets();
@@ -1522,7 +1547,7 @@ void smooth_quads(QuadModel& quads, const Model& t0, const SmoothOptions& option
   r.sj_min_after = smoother.global_min_sj();
   r.inverted_after = smoother.count_inverted();
   r.evaluations = smoother.evaluations();
-  if (smoother.topology_changed()) compact(quads);
+  compact(quads);  // always: callers then regularize, which wants a compact model
 }
 
 }  // namespace lq

@@ -6,6 +6,8 @@
 
 namespace lq {
 
+class T0Projector;
+
 struct SmoothOptions {
   int iterations = 1;         // Laplacian passes; every pass after the first is
                               // reverted if it lowers the global minimum sj
@@ -63,8 +65,10 @@ struct SmoothReport {
 // kept. sj is measured against T0's
 // orientation, so a quad folded over the surface counts as inverted.
 // Quads and T0 must share surface and curve ids. Throws InputError when a quad
-// surface or curve has no counterpart in t0, or a face is not a quad.
+// surface or curve has no counterpart in t0, or a face is not a quad. The
+// result is compacted (lq::compact). `projector`, when given, is one built on this t0 (optimize/projection.hpp):
+// a caller that also regularizes builds it once for both.
 void smooth_quads(QuadModel& quads, const Model& t0, const SmoothOptions& options = {},
-                  SmoothReport* report = nullptr);
+                  SmoothReport* report = nullptr, const T0Projector* projector = nullptr);
 
 }  // namespace lq

@@ -4,11 +4,13 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "core/error.hpp"
 #include "core/stopwatch.hpp"
 #include "field/field_records.hpp"
+#include "optimize/projection.hpp"
 #include "pipeline/cli.hpp"
 #include "remesh/flip.hpp"
 #include "remesh/refine.hpp"
@@ -143,15 +145,16 @@ Model reference_surface(const QuadModel& quads) {
 }
 
 RegularizeReport optimize_stage(QuadModel& quads, const Model& t0, const SmoothOptions& smooth,
-                                const RegularizeOptions& regularize) {
-  smooth_quads(quads, t0, smooth);
-  compact(quads);
-  return regularize_quads(quads, t0, regularize);  // compacts what it changed
+                                const RegularizeOptions& regularize, const T0Projector* projector) {
+  std::optional<T0Projector> own;
+  if (!projector) projector = &own.emplace(t0);
+  smooth_quads(quads, t0, smooth, nullptr, projector);  // compacts
+  return regularize_quads(quads, t0, regularize, projector);  // compacts what it changed
 }
 
 bool keep_default_optimization_if_better(QuadModel& optimized, QuadModel paired, const Model& t0,
-                                         RegularizeReport* report) {
-  const RegularizeReport default_report = optimize_stage(paired, t0, SmoothOptions{}, RegularizeOptions{});
+                                         RegularizeReport* report, const T0Projector* projector) {
+  const RegularizeReport default_report = optimize_stage(paired, t0, SmoothOptions{}, RegularizeOptions{}, projector);
   // The figures of quad-stats.
   auto min_and_mean = [](const QuadModel& quads) {
     const QualityReport quality = measure_quality(quads);
@@ -211,16 +214,16 @@ QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats
   quads = handoff(quads);
   const QuadModel paired = options.never_worse_than_default ? quads : QuadModel{};
   starts("optimize", frontal ? 0.6 : 0.35);
-  smooth_quads(quads, t0, options.smooth);
-  compact(quads);
+  const T0Projector projector(t0);  // one for every optimisation stage below
+  smooth_quads(quads, t0, options.smooth, nullptr, &projector);  // compacts
   stats.time.push_back({"optimize", watch.lap()});
 
   starts("regularize", frontal ? 0.75 : 0.65);
-  stats.regularize = regularize_quads(quads, t0, options.regularize);  // compacts what it changed
+  stats.regularize = regularize_quads(quads, t0, options.regularize, &projector);  // compacts what it changed
   stats.time.push_back({"regularize", watch.lap()});
   if (options.never_worse_than_default) {
     starts("optimize", 0.85);
-    keep_default_optimization_if_better(quads, paired, t0, &stats.regularize);
+    keep_default_optimization_if_better(quads, paired, t0, &stats.regularize, &projector);
     stats.time.push_back({"optimize", watch.lap()});
   }
 

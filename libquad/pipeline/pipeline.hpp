@@ -118,16 +118,19 @@ QuadModel pair_stage(Model& model, const SizeRequest& size, const PairOptions& o
 // quads split along their shorter diagonal (for a paired T1, the same surface).
 Model reference_surface(const QuadModel& quads);
 
-// smooth_quads then regularize_quads (quad-smooth and the pipeline's last stages).
+// smooth_quads then regularize_quads (quad-smooth and the pipeline's last
+// stages), both with one projector onto t0: `projector` when given (built on
+// this t0), else one of their own.
 RegularizeReport optimize_stage(QuadModel& quads, const Model& t0, const SmoothOptions& smooth,
-                                const RegularizeOptions& regularize);
+                                const RegularizeOptions& regularize, const T0Projector* projector = nullptr);
 // The default optimize_stage of `paired` (the quads as they were before
 // `optimized` was optimised) replaces `optimized` when it ends with a higher
 // minimum scaled Jacobian, or an equal one and a higher mean: whether the
 // thorough level's extra passes help depends on the mesh (regularisation
 // after more smoothing passes can end lower). Returns whether it did.
+// `projector` as in optimize_stage.
 bool keep_default_optimization_if_better(QuadModel& optimized, QuadModel paired, const Model& t0,
-                                         RegularizeReport* report);
+                                         RegularizeReport* report, const T0Projector* projector = nullptr);
 
 // Classify, then field, points, remesh (the frontal method), pair, smooth
 // (projected onto the classified T0), with a handoff after classify, remesh

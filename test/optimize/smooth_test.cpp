@@ -8,6 +8,8 @@
 #include "core/build.hpp"
 #include "core/error.hpp"
 #include "core/shapes.hpp"
+#include "optimize/projection.hpp"
+#include "optimize/regularize.hpp"
 #include "optimize/smooth.hpp"
 #include "quad/quad_pair.hpp"
 #include "quality/quality.hpp"
@@ -161,6 +163,42 @@ TEST_CASE("a jittered grid on a cylinder stays on the cylinder T0", "[smooth]") 
   const TriangleTree tree(t0.mesh);
   const double tolerance = 1e-9 * tree.bbox_diagonal();
   for (auto v : quads.mesh.vertices()) CHECK(tree.closest(quads.mesh.point(v)).distance < tolerance);
+}
+
+TEST_CASE("one projector serves the smoothing and the regularization as their own ones do", "[smooth]") {
+  const int around = 16, height = 6;
+  const double r = 1, length = 2;
+  Model t0 = build_model<TriMesh>(shapes::cylinder(r, length, 48, 12));
+  auto rims = [&](const Vec3& m) { return m[2] < length / 2 ? 0 : 1; };
+  mark(t0, rims, {});
+  auto jittered = [&] {
+    QuadModel quads = build_model<PolyMesh>(quad_grid(around, height, true, [&](int i, int j) {
+      const bool interior = j > 0 && j < height;
+      const double t = 2 * M_PI * (i + (interior ? 0.3 * jitter(i, j, 0) : 0)) / around;
+      const double z = length * (j + (interior ? 0.3 * jitter(i, j, 1) : 0)) / height;
+      return Vec3(r * std::cos(t), r * std::sin(t), z);
+    }));
+    mark(quads, rims, {});
+    return quads;
+  };
+  QuadModel own = jittered(), shared = jittered();
+  const double before = min_sj(own);
+  SmoothReport own_report, shared_report;
+  smooth_quads(own, t0, {}, &own_report);
+  const RegularizeReport own_regularized = regularize_quads(own, t0);
+  const T0Projector projector(t0);
+  smooth_quads(shared, t0, {}, &shared_report, &projector);
+  const RegularizeReport shared_regularized = regularize_quads(shared, t0, {}, &projector);
+
+  CHECK(own_report.moves_undone == shared_report.moves_undone);
+  CHECK(own_report.evaluations == shared_report.evaluations);
+  CHECK(own_report.evaluations > 0);
+  CHECK(own_regularized.deviation_after == shared_regularized.deviation_after);
+  REQUIRE(own.mesh.n_vertices() == shared.mesh.n_vertices());
+  REQUIRE(own.mesh.n_faces() == shared.mesh.n_faces());
+  CHECK(own.mesh.n_faces() == static_cast<std::size_t>(around * height));
+  for (auto v : own.mesh.vertices()) CHECK(own.mesh.point(v) == shared.mesh.point(VertexHandle(v.idx())));
+  CHECK(min_sj(shared) > before);
 }
 
 TEST_CASE("a doublet is merged into one quad", "[smooth]") {
