@@ -365,20 +365,26 @@ bool multigrid_solution(const field_multigrid::Hierarchy& hierarchy, const Syste
   if (!solve(system.rhs, z)) return false;
   if (!system.any_free) return true;
   std::vector<Eigen::VectorXcd> basis, image;  // the last iterates, and A times them
+  Eigen::MatrixXcd kept;  // basis[i].dot(image[j]) of the iterates kept from the last call
   return inverse_iterations(system, options, [&](const Eigen::VectorXcd& b, Eigen::VectorXcd& x) {
     if (basis.size() == kWarmBasis) {
       basis.erase(basis.begin());
       image.erase(image.begin());
+      kept = kept.bottomRightCorner(kWarmBasis - 1, kWarmBasis - 1).eval();
     }
     basis.push_back(x);
     image.push_back(hierarchy.matrix() * x);
     const int m = static_cast<int>(basis.size());
+    // Only the new iterate's row and column are new (each a pass over n).
     Eigen::MatrixXcd projected(m, m);
+    projected.topLeftCorner(m - 1, m - 1) = kept;
     Eigen::VectorXcd load(m);
     for (int i = 0; i < m; ++i) {
-      for (int j = 0; j < m; ++j) projected(i, j) = basis[i].dot(image[j]);
+      projected(i, m - 1) = basis[i].dot(image[m - 1]);
+      if (i < m - 1) projected(m - 1, i) = basis[m - 1].dot(image[i]);
       load[i] = basis[i].dot(b);
     }
+    kept = projected;
     // Consecutive iterates are nearly parallel: a rank-revealing solve.
     Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXcd> decomposition;
     decomposition.setThreshold(1e-10);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 namespace lq::field_multigrid {
 namespace {
@@ -120,6 +121,26 @@ Aggregation aggregate(const Matrix& a, double strength) {
   return result;
 }
 
+// (a x)_i, row by row with times() (Eigen's product uses operator*).
+Complex row_times(const Matrix& a, int i, const Vector& x) {
+  const int* inner = a.innerIndexPtr();
+  const Complex* value = a.valuePtr();
+  Complex sum = 0;
+  for (int k = a.outerIndexPtr()[i]; k < a.outerIndexPtr()[i + 1]; ++k) sum += times(value[k], x[inner[k]]);
+  return sum;
+}
+
+// y += a x.
+void multiply_add(const Matrix& a, const Vector& x, Vector& y) {
+  for (int i = 0; i < a.rows(); ++i) y[i] += row_times(a, i, x);
+}
+
+// y = a x, no pass to clear y first.
+void apply(const Matrix& a, const Vector& x, Vector& y) {
+  y.resize(a.rows());
+  for (int i = 0; i < a.rows(); ++i) y[i] = row_times(a, i, x);
+}
+
 // Largest eigenvalue of D^{-1} A bounded by Gershgorin's discs.
 double gershgorin_bound(const Matrix& a, const Eigen::VectorXd& inverse_diagonal) {
   double bound = 0;
@@ -131,8 +152,33 @@ double gershgorin_bound(const Matrix& a, const Eigen::VectorXd& inverse_diagonal
   return bound;
 }
 
+// Power iterations that estimate the spectral radius of D^{-1} A (real
+// positive eigenvalues: it is similar to D^{-1/2} A D^{-1/2}), from a fixed
+// random start; at most the Gershgorin bound. Gershgorin overestimates it on
+// the coarse levels (2.29-2.91 against 1.36-1.65 on the 1M torus), which
+// made omega too small and the coarse spaces poorer: 198 CG iterations there
+// instead of 164, 146 instead of 130 on the 100k torus.
+double spectral_radius(const Matrix& a, const Eigen::VectorXd& inverse_diagonal) {
+  constexpr int kIterations = 15;
+  const int n = static_cast<int>(a.rows());
+  std::mt19937 random(1);
+  std::uniform_real_distribution<double> uniform(-1, 1);
+  Vector v(n), w(n);
+  for (int i = 0; i < n; ++i) {
+    const double real = uniform(random);  // drawn in sequence, not as two arguments of one call
+    v[i] = Complex(real, uniform(random));
+  }
+  double estimate = 0;
+  for (int iteration = 0; iteration < kIterations; ++iteration) {
+    for (int i = 0; i < n; ++i) w[i] = row_times(a, i, v) * inverse_diagonal[i];
+    estimate = w.norm() / v.norm();
+    v.swap(w);
+  }
+  return std::min(estimate, gershgorin_bound(a, inverse_diagonal));
+}
+
 // The smoothed prolongator (I - omega D^{-1} A) P_tentative, omega = 4 / (3 rho)
-// (rho bounding the spectrum of D^{-1} A): the tentative one interpolates the
+// (rho the spectral radius of D^{-1} A): the tentative one interpolates the
 // local section on each aggregate, the smoothing makes its coarse functions
 // overlap so that the coarse level corrects smooth errors with little energy.
 Matrix smoothed_prolongator(const Matrix& a, const Eigen::VectorXd& inverse_diagonal, const Aggregation& aggregation) {
@@ -142,7 +188,7 @@ Matrix smoothed_prolongator(const Matrix& a, const Eigen::VectorXd& inverse_diag
   std::vector<Complex> tentative(n);  // the one entry of row i, in column aggregate[i]
   for (int i = 0; i < n; ++i)
     tentative[i] = aggregation.phase[i] / std::sqrt(static_cast<double>(size[aggregation.aggregate[i]]));
-  const double omega = 4.0 / (3.0 * std::max(gershgorin_bound(a, inverse_diagonal), 1e-300));
+  const double omega = 4.0 / (3.0 * std::max(spectral_radius(a, inverse_diagonal), 1e-300));
   // Row i: the tentative entry, then -omega a_ik / a_ii times row k of the tentative one.
   std::vector<int> marker(aggregation.count, kNone);
   Eigen::Index count = 0;
@@ -175,30 +221,70 @@ Eigen::VectorXd inverse_diagonal_of(const Matrix& a) {
   return inverse;
 }
 
-// y += sign a x, row by row with times() (Eigen's product uses operator*).
-void multiply_add(const Matrix& a, const Vector& x, double sign, Vector& y) {
-  const int* outer = a.outerIndexPtr();
-  const int* inner = a.innerIndexPtr();
-  const Complex* value = a.valuePtr();
-  for (int i = 0; i < a.rows(); ++i) {
-    Complex sum = 0;
-    for (int k = outer[i]; k < outer[i + 1]; ++k) sum += times(value[k], x[inner[k]]);
-    y[i] += sign * sum;
+// Sorts every row's entries by column and returns, per row, the position of
+// its diagonal entry (present in every row of a positive definite level).
+std::vector<int> sort_rows(Matrix& a) {
+  const int n = static_cast<int>(a.rows());
+  int* outer = a.outerIndexPtr();
+  int* inner = a.innerIndexPtr();
+  Complex* value = a.valuePtr();
+  std::vector<int> diagonal(n), order, columns;
+  std::vector<Complex> values;
+  for (int i = 0; i < n; ++i) {
+    const int begin = outer[i], end = outer[i + 1];
+    order.resize(end - begin);
+    for (int k = 0; k < end - begin; ++k) order[k] = k;
+    std::sort(order.begin(), order.end(), [&](int p, int q) { return inner[begin + p] < inner[begin + q]; });
+    columns.assign(inner + begin, inner + end);
+    values.assign(value + begin, value + end);
+    for (int k = begin; k < end; ++k) {
+      inner[k] = columns[order[k - begin]];
+      value[k] = values[order[k - begin]];
+      if (inner[k] == i) diagonal[i] = k;
+    }
   }
+  return diagonal;
 }
 
-// One Gauss-Seidel sweep on a x = b, rows in increasing or decreasing order.
-void gauss_seidel(const Matrix& a, const Eigen::VectorXd& inverse_diagonal, const Vector& b, Vector& x,
-                  bool backward) {
+// The Gauss-Seidel sweeps below run along sorted rows, the diagonal at
+// diagonal[i] (entries before it: the columns k < i). Each takes the column
+// written last (i - 1 forward, i + 1 backward) last, so that the sum of a
+// row's other terms need not wait for the row before: the sweeps are bound
+// by that chain of dependent additions more than by the loads.
+
+// One forward sweep on a x = b from x = 0, and the residual b - a x after
+// it, in one pass over a (the fine levels do not fit in the caches: each
+// pass reads a from memory). From zero, row i only sees the x_k with k < i;
+// its residual is then -sum_{k > i} a_ik x_k, which row k brings as it sets
+// x_k (a_ik = conj(a_ki): a is Hermitian).
+void presmooth(const Matrix& a, const std::vector<int>& diagonal, const Eigen::VectorXd& inverse_diagonal,
+               const Vector& b, Vector& x, Vector& residual) {
   const int n = static_cast<int>(a.rows());
   const int* outer = a.outerIndexPtr();
   const int* inner = a.innerIndexPtr();
   const Complex* value = a.valuePtr();
-  for (int step = 0; step < n; ++step) {
-    const int i = backward ? n - 1 - step : step;
+  x.resize(n);
+  residual.resize(n);
+  for (int i = 0; i < n; ++i) {
     Complex sum = b[i];
-    for (int k = outer[i]; k < outer[i + 1]; ++k)
-      if (inner[k] != i) sum -= times(value[k], x[inner[k]]);
+    for (int k = outer[i]; k < diagonal[i]; ++k) sum -= times(value[k], x[inner[k]]);
+    const Complex xi = sum * inverse_diagonal[i];
+    x[i] = xi;
+    residual[i] = 0;
+    for (int k = outer[i]; k < diagonal[i]; ++k) residual[inner[k]] -= times(std::conj(value[k]), xi);
+  }
+}
+
+// One backward sweep on a x = b.
+void postsmooth(const Matrix& a, const std::vector<int>& diagonal, const Eigen::VectorXd& inverse_diagonal,
+                const Vector& b, Vector& x) {
+  const int* outer = a.outerIndexPtr();
+  const int* inner = a.innerIndexPtr();
+  const Complex* value = a.valuePtr();
+  for (int i = static_cast<int>(a.rows()) - 1; i >= 0; --i) {
+    Complex sum = b[i];
+    for (int k = outer[i]; k < diagonal[i]; ++k) sum -= times(value[k], x[inner[k]]);
+    for (int k = outer[i + 1] - 1; k > diagonal[i]; --k) sum -= times(value[k], x[inner[k]]);
     x[i] = sum * inverse_diagonal[i];
   }
 }
@@ -228,6 +314,9 @@ Hierarchy::Hierarchy(Matrix a, const HierarchyOptions& options) {
   if (last.rows() > options.stalled_size) return;  // the coarsening stalled on a large level
   coarsest_.compute(Eigen::SparseMatrix<Complex>(last));
   valid_ = coarsest_.info() == Eigen::Success;
+  // After the aggregation, which takes the rows in the order their entries were met.
+  for (std::size_t level = 0; valid_ && level + 1 < levels_.size(); ++level)
+    levels_[level].diagonal = sort_rows(levels_[level].a);
 }
 
 void Hierarchy::cycle(std::size_t level, const Vector& b, Vector& x) const {
@@ -237,15 +326,11 @@ void Hierarchy::cycle(std::size_t level, const Vector& b, Vector& x) const {
   }
   const Level& l = levels_[level];
   const Level& coarse = levels_[level + 1];
-  x.setZero(b.size());
-  gauss_seidel(l.a, l.inverse_diagonal, b, x, false);
-  l.residual = b;
-  multiply_add(l.a, x, -1, l.residual);
-  coarse.b.setZero(l.restrictor.rows());
-  multiply_add(l.restrictor, l.residual, 1, coarse.b);
+  presmooth(l.a, l.diagonal, l.inverse_diagonal, b, x, l.residual);
+  apply(l.restrictor, l.residual, coarse.b);
   cycle(level + 1, coarse.b, coarse.x);
-  multiply_add(l.prolongator, coarse.x, 1, x);
-  gauss_seidel(l.a, l.inverse_diagonal, b, x, true);
+  multiply_add(l.prolongator, coarse.x, x);
+  postsmooth(l.a, l.diagonal, l.inverse_diagonal, b, x);
 }
 
 void Hierarchy::precondition(const Vector& r, Vector& z) const { cycle(0, r, z); }
@@ -260,24 +345,33 @@ SolveResult conjugate_gradients(const Hierarchy& hierarchy, const Vector& b, Vec
     result.converged = true;
     return result;
   }
-  Vector r = b;
-  multiply_add(a, x, -1, r);
+  Vector r;
+  apply(a, x, r);
+  r = b - r;
   result.relative_residual = r.norm() / b_norm;
   if (result.relative_residual <= tolerance) return result.converged = true, result;
-  Vector z, q;
+  Vector z, q(b.size());
   hierarchy.precondition(r, z);
   Vector p = z;
   double rz = r.dot(z).real();  // Eigen's dot conjugates its first argument
+  const int n = static_cast<int>(b.size());
   for (int iteration = 1; iteration <= max_iterations; ++iteration) {
-    q.setZero(p.size());
-    multiply_add(a, p, 1, q);
-    const double curvature = p.dot(q).real();
+    // The vector updates fused with the passes that read the same vectors.
+    double curvature = 0;
+    for (int i = 0; i < n; ++i) {
+      q[i] = row_times(a, i, p);
+      curvature += p[i].real() * q[i].real() + p[i].imag() * q[i].imag();  // Re(conj(p_i) q_i)
+    }
     if (!(curvature > 0) || !std::isfinite(rz)) return result;  // not positive definite after all
     const double alpha = rz / curvature;
-    x += alpha * p;
-    r -= alpha * q;
+    double r_norm2 = 0;
+    for (int i = 0; i < n; ++i) {
+      x[i] += alpha * p[i];
+      r[i] -= alpha * q[i];
+      r_norm2 += std::norm(r[i]);
+    }
     result.iterations = iteration;
-    result.relative_residual = r.norm() / b_norm;
+    result.relative_residual = std::sqrt(r_norm2) / b_norm;
     if (!std::isfinite(result.relative_residual)) return result;
     if (result.relative_residual <= tolerance) return result.converged = true, result;
     hierarchy.precondition(r, z);

@@ -92,6 +92,7 @@ class Hierarchy {
     Matrix prolongator;              // to this level from the next coarser one
     Matrix restrictor;               // its adjoint
     Eigen::VectorXd inverse_diagonal;
+    std::vector<int> diagonal;       // per row, where a_ii sits in its row's entries sorted by column
     mutable Vector b, x, residual;   // work vectors of the cycle
   };
   void cycle(std::size_t level, const Vector& b, Vector& x) const;
