@@ -122,21 +122,23 @@ Aggregation aggregate(const Matrix& a, double strength) {
 }
 
 // (a x)_i, row by row with times() (Eigen's product uses operator*).
-Complex row_times(const Matrix& a, int i, const Vector& x) {
+template <class M>
+Complex row_times(const M& a, int i, const Vector& x) {
   const int* inner = a.innerIndexPtr();
-  const Complex* value = a.valuePtr();
+  const auto* value = a.valuePtr();
   Complex sum = 0;
   for (int k = a.outerIndexPtr()[i]; k < a.outerIndexPtr()[i + 1]; ++k) sum += times(value[k], x[inner[k]]);
   return sum;
 }
 
 // y += a x.
-void multiply_add(const Matrix& a, const Vector& x, Vector& y) {
+void multiply_add(const CycleMatrix& a, const Vector& x, Vector& y) {
   for (int i = 0; i < a.rows(); ++i) y[i] += row_times(a, i, x);
 }
 
 // y = a x, no pass to clear y first.
-void apply(const Matrix& a, const Vector& x, Vector& y) {
+template <class M>
+void apply(const M& a, const Vector& x, Vector& y) {
   y.resize(a.rows());
   for (int i = 0; i < a.rows(); ++i) y[i] = row_times(a, i, x);
 }
@@ -257,12 +259,12 @@ std::vector<int> sort_rows(Matrix& a) {
 // pass reads a from memory). From zero, row i only sees the x_k with k < i;
 // its residual is then -sum_{k > i} a_ik x_k, which row k brings as it sets
 // x_k (a_ik = conj(a_ki): a is Hermitian).
-void presmooth(const Matrix& a, const std::vector<int>& diagonal, const Eigen::VectorXd& inverse_diagonal,
+void presmooth(const CycleMatrix& a, const std::vector<int>& diagonal, const Eigen::VectorXd& inverse_diagonal,
                const Vector& b, Vector& x, Vector& residual) {
   const int n = static_cast<int>(a.rows());
   const int* outer = a.outerIndexPtr();
   const int* inner = a.innerIndexPtr();
-  const Complex* value = a.valuePtr();
+  const std::complex<float>* value = a.valuePtr();
   x.resize(n);
   residual.resize(n);
   for (int i = 0; i < n; ++i) {
@@ -271,16 +273,16 @@ void presmooth(const Matrix& a, const std::vector<int>& diagonal, const Eigen::V
     const Complex xi = sum * inverse_diagonal[i];
     x[i] = xi;
     residual[i] = 0;
-    for (int k = outer[i]; k < diagonal[i]; ++k) residual[inner[k]] -= times(std::conj(value[k]), xi);
+    for (int k = outer[i]; k < diagonal[i]; ++k) residual[inner[k]] -= times(std::conj(Complex(value[k])), xi);
   }
 }
 
 // One backward sweep on a x = b.
-void postsmooth(const Matrix& a, const std::vector<int>& diagonal, const Eigen::VectorXd& inverse_diagonal,
+void postsmooth(const CycleMatrix& a, const std::vector<int>& diagonal, const Eigen::VectorXd& inverse_diagonal,
                 const Vector& b, Vector& x) {
   const int* outer = a.outerIndexPtr();
   const int* inner = a.innerIndexPtr();
-  const Complex* value = a.valuePtr();
+  const std::complex<float>* value = a.valuePtr();
   for (int i = static_cast<int>(a.rows()) - 1; i >= 0; --i) {
     Complex sum = b[i];
     for (int k = outer[i]; k < diagonal[i]; ++k) sum -= times(value[k], x[inner[k]]);
@@ -304,9 +306,11 @@ Hierarchy::Hierarchy(Matrix a, const HierarchyOptions& options) {
     if (n <= options.coarsest_size) break;
     const Aggregation aggregation = aggregate(fine.a, options.strength);
     if (aggregation.count > options.min_coarsening * n) break;
-    fine.prolongator = smoothed_prolongator(fine.a, fine.inverse_diagonal, aggregation);
-    fine.restrictor = adjoint(fine.prolongator);
-    Matrix coarse = multiply(fine.restrictor, multiply(fine.a, fine.prolongator));
+    const Matrix prolongator = smoothed_prolongator(fine.a, fine.inverse_diagonal, aggregation);
+    const Matrix restrictor = adjoint(prolongator);
+    Matrix coarse = multiply(restrictor, multiply(fine.a, prolongator));
+    fine.prolongator = prolongator.cast<std::complex<float>>();
+    fine.restrictor = restrictor.cast<std::complex<float>>();
     levels_.emplace_back();
     levels_.back().a = std::move(coarse);
   }
@@ -315,8 +319,13 @@ Hierarchy::Hierarchy(Matrix a, const HierarchyOptions& options) {
   coarsest_.compute(Eigen::SparseMatrix<Complex>(last));
   valid_ = coarsest_.info() == Eigen::Success;
   // After the aggregation, which takes the rows in the order their entries were met.
-  for (std::size_t level = 0; valid_ && level + 1 < levels_.size(); ++level)
-    levels_[level].diagonal = sort_rows(levels_[level].a);
+  for (std::size_t level = 0; valid_ && level + 1 < levels_.size(); ++level) {
+    Level& l = levels_[level];
+    l.diagonal = sort_rows(l.a);
+    l.smoother = l.a.cast<std::complex<float>>();
+    if (level > 0) l.a = Matrix();
+  }
+  if (levels_.size() > 1) levels_.back().a = Matrix();
 }
 
 void Hierarchy::cycle(std::size_t level, const Vector& b, Vector& x) const {
@@ -326,11 +335,11 @@ void Hierarchy::cycle(std::size_t level, const Vector& b, Vector& x) const {
   }
   const Level& l = levels_[level];
   const Level& coarse = levels_[level + 1];
-  presmooth(l.a, l.diagonal, l.inverse_diagonal, b, x, l.residual);
+  presmooth(l.smoother, l.diagonal, l.inverse_diagonal, b, x, l.residual);
   apply(l.restrictor, l.residual, coarse.b);
   cycle(level + 1, coarse.b, coarse.x);
   multiply_add(l.prolongator, coarse.x, x);
-  postsmooth(l.a, l.diagonal, l.inverse_diagonal, b, x);
+  postsmooth(l.smoother, l.diagonal, l.inverse_diagonal, b, x);
 }
 
 void Hierarchy::precondition(const Vector& r, Vector& z) const { cycle(0, r, z); }

@@ -24,6 +24,12 @@ using Vector = Eigen::VectorXcd;
 inline Complex times(const Complex& a, const Complex& b) {
   return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
 }
+inline Complex times(const std::complex<float>& a, const Complex& b) { return times(Complex(a), b); }
+
+// The V-cycle's operators and transfers, in single precision: the cycle
+// streams them from memory on the large levels, and a preconditioner needs
+// no more digits (CG's own products stay in double).
+using CycleMatrix = Eigen::SparseMatrix<std::complex<float>, Eigen::RowMajor>;
 
 // Writes a row-major matrix's storage row by row, summing the entries of a
 // column met twice in one row; the storage is sized beforehand (resizeNonZeros)
@@ -88,11 +94,12 @@ class Hierarchy {
 
  private:
   struct Level {
-    Matrix a;                        // this level's operator
-    Matrix prolongator;              // to this level from the next coarser one
-    Matrix restrictor;               // its adjoint
+    Matrix a;                        // this level's operator; kept after the build for the finest only
+    CycleMatrix smoother;            // a for the cycle, its rows sorted by column
+    CycleMatrix prolongator;         // to this level from the next coarser one
+    CycleMatrix restrictor;          // its adjoint
     Eigen::VectorXd inverse_diagonal;
-    std::vector<int> diagonal;       // per row, where a_ii sits in its row's entries sorted by column
+    std::vector<int> diagonal;       // per row, where a_ii sits in the smoother's row
     mutable Vector b, x, residual;   // work vectors of the cycle
   };
   void cycle(std::size_t level, const Vector& b, Vector& x) const;
