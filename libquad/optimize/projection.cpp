@@ -13,8 +13,22 @@ namespace lq {
 // into a TriangleTree as degenerate triangles (a, b, b), whose closest point is
 // the closest point on the segment; their "face" id is the t0 edge index.
 struct T0Projector::Trees {
-  std::map<int, TriangleTree> surfaces;
-  std::map<int, TriangleTree> curves;
+  // The trees by id, and the last one looked up: the callers project onto
+  // one surface or curve in long runs, and a map search is a noticeable part
+  // of a projection near its hint. Not for concurrent use.
+  struct ById {
+    std::map<int, TriangleTree> trees;
+    mutable int last_id = 0;
+    mutable const TriangleTree* last = nullptr;
+    const TriangleTree* find(int id) const {
+      if (last && id == last_id) return last;
+      auto it = trees.find(id);
+      if (it == trees.end()) return nullptr;
+      last_id = id;
+      return last = &it->second;
+    }
+  };
+  ById surfaces, curves;
 };
 
 T0Projector::T0Projector(const Model& t0) : t0_(t0), trees_(std::make_unique<Trees>()) {
@@ -33,14 +47,14 @@ T0Projector::T0Projector(const Model& t0) : t0_(t0), trees_(std::make_unique<Tre
     curve_segments[t0.curve(e)].push_back({a, b, b, e.idx()});
   }
   if (surface_triangles.empty()) throw InputError("smooth: the reference surface T0 has no triangle");
-  for (auto& [id, triangles] : surface_triangles) trees_->surfaces.emplace(id, TriangleTree(std::move(triangles)));
-  for (auto& [id, segments] : curve_segments) trees_->curves.emplace(id, TriangleTree(std::move(segments)));
+  for (auto& [id, triangles] : surface_triangles) trees_->surfaces.trees.emplace(id, TriangleTree(std::move(triangles)));
+  for (auto& [id, segments] : curve_segments) trees_->curves.trees.emplace(id, TriangleTree(std::move(segments)));
 }
 
 T0Projector::~T0Projector() = default;
 
-bool T0Projector::has_surface(int surface) const { return trees_->surfaces.count(surface) > 0; }
-bool T0Projector::has_curve(int curve) const { return trees_->curves.count(curve) > 0; }
+bool T0Projector::has_surface(int surface) const { return trees_->surfaces.find(surface) != nullptr; }
+bool T0Projector::has_curve(int curve) const { return trees_->curves.find(curve) != nullptr; }
 
 Vec3 T0Projector::triangle_normal(int triangle) const {
   const TriMesh& mesh = t0_.mesh;
@@ -69,10 +83,11 @@ namespace {
 
 // A hint the tree does not hold (another surface's triangle) just falls back
 // to the tree's own nearest-box search.
-Vec3 closest(const std::map<int, TriangleTree>& trees, int id, const char* what, const Vec3& p, int& hint) {
-  auto it = trees.find(id);
-  if (it == trees.end()) throw InputError(std::string("smooth: ") + what + " " + std::to_string(id) + " has no counterpart in T0");
-  const TriangleTree::Result r = it->second.closest(p, FaceHandle(hint));
+template <class Trees>
+Vec3 closest(const Trees& trees, int id, const char* what, const Vec3& p, int& hint) {
+  const TriangleTree* tree = trees.find(id);
+  if (!tree) throw InputError(std::string("smooth: ") + what + " " + std::to_string(id) + " has no counterpart in T0");
+  const TriangleTree::Result r = tree->closest(p, FaceHandle(hint));
   hint = r.face.idx();
   return r.point;
 }

@@ -15,7 +15,8 @@ namespace lq {
 class T0Projector {
  public:
   // Builds one closest-point tree (quality/triangle_tree.hpp) per surface id
-  // and per curve id of t0, once.
+  // and per curve id of t0, once. The queries keep the last tree they looked
+  // up: one thread at a time.
   explicit T0Projector(const Model& t0);
   ~T0Projector();
   T0Projector(const T0Projector&) = delete;

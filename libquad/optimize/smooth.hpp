@@ -66,8 +66,9 @@ struct SmoothReport {
 // orientation, so a quad folded over the surface counts as inverted.
 // Quads and T0 must share surface and curve ids. Throws InputError when a quad
 // surface or curve has no counterpart in t0, or a face is not a quad. The
-// result is compacted (lq::compact). `projector`, when given, is one built on this t0 (optimize/projection.hpp):
-// a caller that also regularizes builds it once for both.
+// result is compacted (lq::compact). `projector`, when given, is one built on
+// this t0 (optimize/projection.hpp): a caller that also regularizes builds it
+// once for both.
 void smooth_quads(QuadModel& quads, const Model& t0, const SmoothOptions& options = {},
                   SmoothReport* report = nullptr, const T0Projector* projector = nullptr);
 
