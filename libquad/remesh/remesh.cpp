@@ -165,6 +165,7 @@ class Remesher {
     t0_tree_.emplace(mesh_);
     mark_folded_t0();
     for (auto e : mesh_.edges()) {
+      if (in_one_plane(e)) continue;  // no witnesses (place_edge_witnesses)
       const HalfedgeHandle h = mesh_.halfedge_handle(e, mesh_.is_boundary(mesh_.halfedge_handle(e, 0)) ? 1 : 0);
       t0_edges_.push_back({mesh_.point(mesh_.from_vertex_handle(h)), mesh_.point(mesh_.to_vertex_handle(h)),
                            mesh_.face_handle(h)});
@@ -678,10 +679,25 @@ class Remesher {
     }
   }
 
+  // Whether T0 edge e lies inside a plane of T0: between two faces of one
+  // surface in one plane, no curve. Such an edge is no crease: its points are
+  // like those inside its faces, which are no witnesses either.
+  bool in_one_plane(EdgeHandle e) const {
+    if (mesh_.is_boundary(e) || model_.is_curve(e)) return false;
+    const FaceHandle f = mesh_.face_handle(mesh_.halfedge_handle(e, 0)), g = mesh_.face_handle(mesh_.halfedge_handle(e, 1));
+    if (model_.surface(f) != model_.surface(g)) return false;
+    const Vec3& n = t0_normals_[f.idx()];
+    const double tolerance = kFlatTolerance * diagonal_;
+    const VertexHandle d = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(mesh_.halfedge_handle(e, 1)));
+    return (n | t0_normals_[g.idx()]) > 0 && std::abs((mesh_.point(d) - t0_corners_[f.idx()][0]) | n) <= tolerance;
+  }
+
   // T0 edges are witnesses too, sampled at most kWitnessSpacing times the
   // distance bar apart: where T1 cuts across a crease of T0, the crease is
   // furthest from T1 between T0's vertices. Each sample goes to the face of T1
-  // (so far T0 cut by the points) it lies on.
+  // (so far T0 cut by the points) it lies on. Edges inside a plane are no
+  // creases and are not in t0_edges_ (on B0, most of the witnesses the swaps
+  // would hand on).
   void place_edge_witnesses() {
     constexpr double kWitnessSpacing = 1.5;
     constexpr int kMaxSamplesPerEdge = 64;  // a bound on the work for long edges
@@ -918,7 +934,7 @@ class Remesher {
     Vec3 a, b;
     FaceHandle face;  // a face of T0 on it
   };
-  std::vector<T0Edge> t0_edges_;
+  std::vector<T0Edge> t0_edges_;  // the edges of T0 whose points are witnesses: all but those inside a plane
   std::vector<Vec3> witnesses_;                  // positions of the removed originals
   std::vector<std::vector<int>> face_witnesses_;  // per face: the witnesses it holds
   // Scratch of swap and collapse, kept for the capacity: the faces they
