@@ -33,11 +33,16 @@ double pairing_cost(const std::array<Vec3, 3>& p, const std::array<int, 3>& labe
   return 0;  // unreachable with two labels
 }
 
-// Whether a triangle has an angle within 90 +- 15 degrees.
+// Whether a triangle has an angle within 90 +- 15 degrees: a cosine of at
+// most sin(15 degrees) in magnitude (no arc tangent: most of the final swaps
+// ask this).
 bool has_right_angle(const std::array<Vec3, 3>& p) {
-  constexpr double kTolerance = 15 * kDegree;
-  for (int i = 0; i < 3; ++i)
-    if (std::abs(angle_at(p[i], p[(i + 1) % 3], p[(i + 2) % 3]) - M_PI / 2) <= kTolerance) return true;
+  const double sine_tolerance = std::sin(15 * kDegree);
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 u = p[(i + 1) % 3] - p[i], v = p[(i + 2) % 3] - p[i];
+    const double lengths2 = u.sqrnorm() * v.sqrnorm(), dot = u | v;
+    if (lengths2 > 0 && dot * dot <= sine_tolerance * sine_tolerance * lengths2) return true;
+  }
   return false;
 }
 
