@@ -26,12 +26,16 @@ using Quad = std::array<VertexHandle, 4>;
 // Verdict's quad scaled Jacobian (quality/quality.hpp), but with the principal
 // normal turned to agree with `reference`: a quad folded over the surface has
 // all its corners negative instead of looking valid. -1 when degenerate.
-double oriented_scaled_jacobian(const std::array<Vec3, 4>& p, const Vec3& reference) {
+// With `own`, also the value against the quad's own normal (a zero
+// reference): turning the normal negates every corner's term exactly, so the
+// minimum one way is the negated maximum the other.
+double oriented_scaled_jacobian(const std::array<Vec3, 4>& p, const Vec3& reference, double* own = nullptr) {
+  if (own) *own = -1;
   Vec3 n = OpenMesh::cross((p[1] - p[0]) + (p[2] - p[3]), (p[2] - p[1]) + (p[3] - p[0]));
   const double len = n.norm();
   if (!(len > 0)) return -1;
   n /= len;
-  if (OpenMesh::dot(n, reference) < 0) n = -n;
+  const bool turned = OpenMesh::dot(n, reference) < 0;
   // Side k runs from p[k] to p[k + 1]; each length is taken once.
   std::array<Vec3, 4> side;
   std::array<double, 4> length;
@@ -39,14 +43,17 @@ double oriented_scaled_jacobian(const std::array<Vec3, 4>& p, const Vec3& refere
     side[k] = p[(k + 1) % 4] - p[k];
     length[k] = side[k].norm();
   }
-  double sj = std::numeric_limits<double>::max();
+  double low = std::numeric_limits<double>::max(), high = -low;
   for (int k = 0; k < 4; ++k) {
     const int before = (k + 3) % 4;
     const double lengths = length[k] * length[before];
     if (!(lengths > 0)) return -1;
-    sj = std::min(sj, OpenMesh::dot(OpenMesh::cross(side[k], -side[before]), n) / lengths);
+    const double term = OpenMesh::dot(OpenMesh::cross(side[k], -side[before]), n) / lengths;
+    low = std::min(low, term);
+    high = std::max(high, term);
   }
-  return sj;
+  if (own) *own = low;
+  return turned ? -high : low;
 }
 
 // How a vertex may move.
@@ -261,8 +268,9 @@ class Smoother {
       return min_sj > other.min_sj + 1e-12;
     }
     void add(const std::array<Vec3, 4>& p, const Vec3& reference) {
-      const double sj = oriented_scaled_jacobian(p, reference);
-      if (sj <= kFlatSj) (oriented_scaled_jacobian(p, Vec3(0, 0, 0)) <= kFlatSj ? inverted : folded)++;
+      double own;
+      const double sj = oriented_scaled_jacobian(p, reference, &own);
+      if (sj <= kFlatSj) (own <= kFlatSj ? inverted : folded)++;
       min_sj = std::min(min_sj, sj);
     }
   };
