@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <random>
 
 namespace lq::field_multigrid {
@@ -159,9 +160,10 @@ double gershgorin_bound(const Matrix& a, const Eigen::VectorXd& inverse_diagonal
 // random start; at most the Gershgorin bound. Gershgorin overestimates it on
 // the coarse levels (2.29-2.91 against 1.36-1.65 on the 1M torus), which
 // made omega too small and the coarse spaces poorer: 198 CG iterations there
-// instead of 164, 146 instead of 130 on the 100k torus.
+// instead of 160, 146 instead of 126 on the 100k torus (10 power iterations;
+// 15 gave 164 and 130, at a cost that the bunny's 9 CG iterations felt).
 double spectral_radius(const Matrix& a, const Eigen::VectorXd& inverse_diagonal) {
-  constexpr int kIterations = 15;
+  constexpr int kIterations = 10;
   const int n = static_cast<int>(a.rows());
   std::mt19937 random(1);
   std::uniform_real_distribution<double> uniform(-1, 1);
@@ -223,29 +225,31 @@ Eigen::VectorXd inverse_diagonal_of(const Matrix& a) {
   return inverse;
 }
 
-// Sorts every row's entries by column and returns, per row, the position of
-// its diagonal entry (present in every row of a positive definite level).
-std::vector<int> sort_rows(Matrix& a) {
+// The cycle's copy of a: single precision, every row's entries sorted by
+// column; diagonal[i] is where a_ii sits in it (present in every row of a
+// positive definite level).
+CycleMatrix sorted_cycle_copy(const Matrix& a, std::vector<int>& diagonal) {
   const int n = static_cast<int>(a.rows());
-  int* outer = a.outerIndexPtr();
-  int* inner = a.innerIndexPtr();
-  Complex* value = a.valuePtr();
-  std::vector<int> diagonal(n), order, columns;
-  std::vector<Complex> values;
+  const int* outer = a.outerIndexPtr();
+  const int* inner = a.innerIndexPtr();
+  const Complex* value = a.valuePtr();
+  CycleMatrix copy(n, a.cols());
+  copy.resizeNonZeros(a.nonZeros());
+  std::copy(outer, outer + n + 1, copy.outerIndexPtr());
+  diagonal.resize(n);
+  std::vector<int> order;
   for (int i = 0; i < n; ++i) {
-    const int begin = outer[i], end = outer[i + 1];
-    order.resize(end - begin);
-    for (int k = 0; k < end - begin; ++k) order[k] = k;
-    std::sort(order.begin(), order.end(), [&](int p, int q) { return inner[begin + p] < inner[begin + q]; });
-    columns.assign(inner + begin, inner + end);
-    values.assign(value + begin, value + end);
-    for (int k = begin; k < end; ++k) {
-      inner[k] = columns[order[k - begin]];
-      value[k] = values[order[k - begin]];
-      if (inner[k] == i) diagonal[i] = k;
+    order.resize(outer[i + 1] - outer[i]);
+    std::iota(order.begin(), order.end(), outer[i]);
+    std::sort(order.begin(), order.end(), [&](int p, int q) { return inner[p] < inner[q]; });
+    for (int k = outer[i]; k < outer[i + 1]; ++k) {
+      const int from = order[k - outer[i]];
+      copy.innerIndexPtr()[k] = inner[from];
+      copy.valuePtr()[k] = std::complex<float>(value[from]);
+      if (inner[from] == i) diagonal[i] = k;
     }
   }
-  return diagonal;
+  return copy;
 }
 
 // The Gauss-Seidel sweeps below run along sorted rows, the diagonal at
@@ -321,8 +325,7 @@ Hierarchy::Hierarchy(Matrix a, const HierarchyOptions& options) {
   // After the aggregation, which takes the rows in the order their entries were met.
   for (std::size_t level = 0; valid_ && level + 1 < levels_.size(); ++level) {
     Level& l = levels_[level];
-    l.diagonal = sort_rows(l.a);
-    l.smoother = l.a.cast<std::complex<float>>();
+    l.smoother = sorted_cycle_copy(l.a, l.diagonal);
     if (level > 0) l.a = Matrix();
   }
   if (levels_.size() > 1) levels_.back().a = Matrix();
