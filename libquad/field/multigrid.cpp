@@ -308,7 +308,13 @@ Hierarchy::Hierarchy(Matrix a, const HierarchyOptions& options) {
     if (fine.inverse_diagonal.size() > 0 && fine.inverse_diagonal.minCoeff() <= 0) return;  // not positive definite
     const int n = static_cast<int>(fine.a.rows());
     if (n <= options.coarsest_size) break;
-    const Aggregation aggregation = aggregate(fine.a, options.strength);
+    // The coarse levels' wider stencils have weaker entries: where the
+    // threshold leaves too few strong connections to coarsen (a 500 x 500
+    // grid's third level kept 3280 of 5172 unknowns), weaker ones join.
+    Aggregation aggregation = aggregate(fine.a, options.strength);
+    for (double strength = options.strength / 2;
+         aggregation.count > options.min_coarsening * n && strength >= options.strength / 8; strength /= 2)
+      aggregation = aggregate(fine.a, strength);
     if (aggregation.count > options.min_coarsening * n) break;
     const Matrix prolongator = smoothed_prolongator(fine.a, fine.inverse_diagonal, aggregation);
     const Matrix restrictor = adjoint(prolongator);

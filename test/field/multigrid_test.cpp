@@ -86,6 +86,24 @@ TEST_CASE("multigrid: CG reaches the tolerance on a connection Laplacian", "[fie
   CHECK(short_run.relative_residual < 1);
 }
 
+TEST_CASE("multigrid: the coarsening goes on where the coarse stencils widen", "[field][multigrid]") {
+  // On this grid the third level's entries are too weak for the strength
+  // threshold (1895 unknowns would keep 1155 aggregates): weaker connections
+  // join there, so a stalled-size bound below 1895 still gives a hierarchy.
+  mg::HierarchyOptions options;
+  options.stalled_size = 1000;
+  const mg::Matrix a = grid_connection_laplacian(300, 7);
+  const mg::Hierarchy hierarchy(a, options);
+  REQUIRE(hierarchy.valid());
+  CHECK(hierarchy.levels() >= 4);
+  const mg::Vector b = random_vector(90000, 3);
+  mg::Vector x = mg::Vector::Zero(90000);
+  const mg::SolveResult result = mg::conjugate_gradients(hierarchy, b, x, 1e-8, 100);
+  CHECK(result.converged);
+  CHECK(result.iterations < 20);
+  CHECK((b - a * x).norm() <= 1.1e-8 * b.norm());
+}
+
 TEST_CASE("multigrid: the V-cycle is a Hermitian preconditioner", "[field][multigrid]") {
   // CG needs <M r, s> = <r, M s>: forward Gauss-Seidel before, backward after.
   const mg::Hierarchy hierarchy(grid_connection_laplacian(40, 11));
