@@ -169,8 +169,10 @@ class Remesher {
     }
     t0_tree_.emplace(mesh_);
     mark_folded_t0();
+    t0_planar_.assign(mesh_.n_vertices(), 1);
     for (auto e : mesh_.edges()) {
       if (in_one_plane(e)) continue;  // no witnesses (place_edge_witnesses)
+      for (int side = 0; side < 2; ++side) t0_planar_[mesh_.to_vertex_handle(mesh_.halfedge_handle(e, side)).idx()] = 0;
       const HalfedgeHandle h = mesh_.halfedge_handle(e, mesh_.is_boundary(mesh_.halfedge_handle(e, 0)) ? 1 : 0);
       t0_edges_.push_back({mesh_.point(mesh_.from_vertex_handle(h)), mesh_.point(mesh_.to_vertex_handle(h)),
                            mesh_.face_handle(h)});
@@ -455,7 +457,8 @@ class Remesher {
   }
 
   // Collapses the original v away (every copy) when a collapse fits; its
-  // position becomes a witness.
+  // position becomes a witness, unless T0 is one plane all around it (then it
+  // is like a point inside T0's faces).
   bool collapse(VertexHandle v) {
     std::vector<FaceHandle>& fan = faces_;
     fan.clear();
@@ -470,10 +473,11 @@ class Remesher {
       if (!mesh_.status(f).deleted()) mesh_.property(flat_on_t0_, f) = flat;
     std::vector<int>& moving = moving_;
     take_witnesses(fan, moving);
-    for (const Vec3& x : removed) {
-      moving.push_back(static_cast<int>(witnesses_.size()));
-      witnesses_.push_back(x);
-    }
+    if (!t0_planar_[v.idx()])
+      for (const Vec3& x : removed) {
+        moving.push_back(static_cast<int>(witnesses_.size()));
+        witnesses_.push_back(x);
+      }
     hand_over(fan, moving);
     return true;
   }
@@ -940,6 +944,7 @@ class Remesher {
     FaceHandle face;  // a face of T0 on it
   };
   std::vector<T0Edge> t0_edges_;  // the edges of T0 whose points are witnesses: all but those inside a plane
+  std::vector<char> t0_planar_;   // per T0 vertex: all its edges inside a plane, so that it is no witness either
   std::vector<Vec3> witnesses_;                  // positions of the removed originals
   std::vector<std::vector<int>> face_witnesses_;  // per face: the witnesses it holds
   // Scratch of swap and collapse, kept for the capacity: the faces they
