@@ -374,7 +374,7 @@ class Smoother {
       for (int w : held_[f.idx()]) {
         double nearest = quad_distance(witnesses_[w], f);
         for (auto g = faces.begin(); nearest > offset && g != faces.end(); ++g)
-          nearest = std::min(nearest, quad_distance(witnesses_[w], *g));
+          if (*g != f) nearest = std::min(nearest, quad_distance(witnesses_[w], *g));
         offset = std::max(offset, nearest);
         if (offset > limit) return offset;
       }
