@@ -77,6 +77,30 @@ double jitter(int i, int j, int k) {
   return (h % 20001) / 10000.0 - 1.0;
 }
 
+// A cylinder of radius 1 and length 2 along z, its two rims marked as curves:
+// T0 (48 x 12 triangles) and a 16 x 6 quad grid on it whose interior vertices
+// are jittered by up to `jitter_amount` of a cell.
+constexpr int kCylinderAround = 16, kCylinderHeight = 6;
+constexpr double kCylinderLength = 2;
+int cylinder_rim(const Vec3& m) { return m[2] < kCylinderLength / 2 ? 0 : 1; }
+
+Model cylinder_t0() {
+  Model t0 = build_model<TriMesh>(shapes::cylinder(1, kCylinderLength, 48, 12));
+  mark(t0, cylinder_rim, {});
+  return t0;
+}
+
+QuadModel jittered_cylinder_grid(double jitter_amount) {
+  QuadModel quads = build_model<PolyMesh>(quad_grid(kCylinderAround, kCylinderHeight, true, [&](int i, int j) {
+    const bool interior = j > 0 && j < kCylinderHeight;
+    const double t = 2 * M_PI * (i + (interior ? jitter_amount * jitter(i, j, 0) : 0)) / kCylinderAround;
+    const double z = kCylinderLength * (j + (interior ? jitter_amount * jitter(i, j, 1) : 0)) / kCylinderHeight;
+    return Vec3(std::cos(t), std::sin(t), z);
+  }));
+  mark(quads, cylinder_rim, {});
+  return quads;
+}
+
 double min_sj(const QuadModel& model) {
   double sj = std::numeric_limits<double>::max();
   for (auto f : model.mesh.faces()) sj = std::min(sj, scaled_jacobian(model.mesh, f));
@@ -138,18 +162,8 @@ TEST_CASE("a jittered planar grid smooths back to a near-regular grid", "[smooth
 }
 
 TEST_CASE("a jittered grid on a cylinder stays on the cylinder T0", "[smooth]") {
-  const int around = 16, height = 6;
-  const double r = 1, length = 2;
-  Model t0 = build_model<TriMesh>(shapes::cylinder(r, length, 48, 12));
-  auto rims = [&](const Vec3& m) { return m[2] < length / 2 ? 0 : 1; };
-  mark(t0, rims, {});
-  QuadModel quads = build_model<PolyMesh>(quad_grid(around, height, true, [&](int i, int j) {
-    const bool interior = j > 0 && j < height;
-    const double t = 2 * M_PI * (i + (interior ? 0.25 * jitter(i, j, 0) : 0)) / around;
-    const double z = length * (j + (interior ? 0.25 * jitter(i, j, 1) : 0)) / height;
-    return Vec3(r * std::cos(t), r * std::sin(t), z);
-  }));
-  mark(quads, rims, {});
+  const Model t0 = cylinder_t0();
+  QuadModel quads = jittered_cylinder_grid(0.25);
   const double before = min_sj(quads);
 
   SmoothOptions options;
@@ -166,22 +180,8 @@ TEST_CASE("a jittered grid on a cylinder stays on the cylinder T0", "[smooth]") 
 }
 
 TEST_CASE("one projector serves the smoothing and the regularization as their own ones do", "[smooth]") {
-  const int around = 16, height = 6;
-  const double r = 1, length = 2;
-  Model t0 = build_model<TriMesh>(shapes::cylinder(r, length, 48, 12));
-  auto rims = [&](const Vec3& m) { return m[2] < length / 2 ? 0 : 1; };
-  mark(t0, rims, {});
-  auto jittered = [&] {
-    QuadModel quads = build_model<PolyMesh>(quad_grid(around, height, true, [&](int i, int j) {
-      const bool interior = j > 0 && j < height;
-      const double t = 2 * M_PI * (i + (interior ? 0.3 * jitter(i, j, 0) : 0)) / around;
-      const double z = length * (j + (interior ? 0.3 * jitter(i, j, 1) : 0)) / height;
-      return Vec3(r * std::cos(t), r * std::sin(t), z);
-    }));
-    mark(quads, rims, {});
-    return quads;
-  };
-  QuadModel own = jittered(), shared = jittered();
+  const Model t0 = cylinder_t0();
+  QuadModel own = jittered_cylinder_grid(0.3), shared = jittered_cylinder_grid(0.3);
   const double before = min_sj(own);
   SmoothReport own_report, shared_report;
   smooth_quads(own, t0, {}, &own_report);
@@ -196,7 +196,7 @@ TEST_CASE("one projector serves the smoothing and the regularization as their ow
   CHECK(own_regularized.deviation_after == shared_regularized.deviation_after);
   REQUIRE(own.mesh.n_vertices() == shared.mesh.n_vertices());
   REQUIRE(own.mesh.n_faces() == shared.mesh.n_faces());
-  CHECK(own.mesh.n_faces() == static_cast<std::size_t>(around * height));
+  CHECK(own.mesh.n_faces() == static_cast<std::size_t>(kCylinderAround * kCylinderHeight));
   for (auto v : own.mesh.vertices()) CHECK(own.mesh.point(v) == shared.mesh.point(VertexHandle(v.idx())));
   CHECK(min_sj(shared) > before);
 }
