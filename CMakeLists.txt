@@ -16,17 +16,10 @@ option(LQ_FUZZ "Also build the libFuzzer harnesses of test/fuzz (clang; implies 
 find_package(OpenMesh REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
-# CHOLMOD (SuiteSparse; Debian's libsuitesparse-dev ships no CMake config):
-# the sparse Cholesky of the cross-field.
-find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
-find_library(CHOLMOD_LIBRARY cholmod)
-find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig)
-if(NOT CHOLMOD_INCLUDE_DIR OR NOT CHOLMOD_LIBRARY OR NOT SUITESPARSECONFIG_LIBRARY)
-  message(FATAL_ERROR "CHOLMOD not found: install libsuitesparse-dev (scripts/setup does)")
-endif()
-add_library(lq_cholmod INTERFACE)
-target_include_directories(lq_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(lq_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+# CHOLMOD (SuiteSparse), the sparse Cholesky of the cross-field: found by
+# cmake/FindCHOLMOD.cmake, which the installed package uses too.
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+find_package(CHOLMOD REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 # OpenMesh's headers are not ours: include them as system headers so their
@@ -70,7 +63,7 @@ lq_module(core)
 lq_module(io lq_core)
 lq_module(classify lq_core)
 lq_module(quality lq_core)
-lq_module(field lq_core lq_quality lq_cholmod)
+lq_module(field lq_core lq_quality CHOLMOD::CHOLMOD)
 lq_module(points lq_core lq_field)
 lq_module(remesh lq_core lq_points)
 lq_module(quad lq_core)
