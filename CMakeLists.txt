@@ -30,7 +30,8 @@ target_link_libraries(lq_deps INTERFACE OpenMeshCore Eigen3::Eigen Boost::boost)
 target_compile_definitions(lq_deps INTERFACE _USE_MATH_DEFINES)
 # GCC 12 flags OpenMesh's inlined PropertyT<Vec3d>::push_back in every file
 # that builds a mesh: a false positive in a header we do not own.
-target_compile_options(lq_deps INTERFACE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+# Build-only: not handed to the installed package's consumers.
+target_compile_options(lq_deps INTERFACE $<BUILD_INTERFACE:$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>>)
 if(LQ_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "LQ_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++ (scripts/fuzz does)")
@@ -45,7 +46,10 @@ if(LQ_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# One static library per stage folder of libquad/, with its dependencies.
+# One static library per stage folder of libquad/, with its dependencies,
+# installed with its headers in include/libquad/<stage>/: the include root is
+# include/libquad as it is libquad/ here (#include <pipeline/pipeline.hpp>).
+include(GNUInstallDirs)
 function(lq_module name)
   file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/libquad/${name}/*.cpp)
   if(sources)
@@ -55,8 +59,12 @@ function(lq_module name)
     add_library(lq_${name} INTERFACE)  # a stage still being written: headers only
     set(scope INTERFACE)
   endif()
-  target_include_directories(lq_${name} ${scope} ${PROJECT_SOURCE_DIR}/libquad)
+  target_include_directories(lq_${name} ${scope} $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/libquad>
+                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/libquad>)
   target_link_libraries(lq_${name} ${scope} lq_deps ${ARGN})
+  file(GLOB headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/libquad/${name}/*.hpp)
+  install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/libquad/${name})
+  install(TARGETS lq_${name} EXPORT libquadTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
 lq_module(core)
@@ -69,6 +77,8 @@ lq_module(remesh lq_core lq_points)
 lq_module(quad lq_core)
 lq_module(optimize lq_core lq_quality)
 lq_module(pipeline lq_io lq_classify lq_field lq_points lq_remesh lq_quad lq_optimize lq_quality)
+# find_package(libquad): the umbrella target libquad::libquad (cmake/package.cmake).
+include(cmake/package.cmake)
 
 # Every tools/<name>.cpp is an executable <name>.
 file(GLOB tool_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/*.cpp)
@@ -76,6 +86,7 @@ foreach(source ${tool_sources})
   get_filename_component(tool ${source} NAME_WE)
   add_executable(${tool} ${source})
   target_link_libraries(${tool} PRIVATE lq_pipeline)
+  install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
 
 # The driver of the stress suite (bench/stress).
