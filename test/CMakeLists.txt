@@ -58,3 +58,14 @@ if(EXISTS "${dev_models}/cad_gmsh_part.msh")
            COMMAND lq-stress --check "${dev_models}/cad_gmsh_part.msh" --variants huge --sizes 0.02)
   set_tests_properties(stress:dev_regressions PROPERTIES LABELS stress)
 endif()
+
+# The installed package (test/install): install into a fresh prefix, build
+# test/install/consumer/ with find_package(libquad), run it. Not under the
+# sanitizers, whose runtime the consumer would have to link too.
+if(NOT LQ_SANITIZE)
+  add_test(NAME install:consumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install
+                   -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run.cmake)
+  set_tests_properties(install:consumer PROPERTIES LABELS e2e)
+endif()
