@@ -134,6 +134,30 @@ PointOptions point_options(const CommandLine& cmd) {
   return options;
 }
 
+std::vector<Flag> quality_flags() {
+  return {
+      {"--ref", "T0", "reference surface: report the Hausdorff distance to it"},
+      {"--angle", "DEG", "edges sharper than DEG cut vertex fans (default 40)"},
+      {"--samples", "N", "Hausdorff samples per side (default 200000)"},
+      {"--weld-tol", "D", "weld points closer than D (default 0: exact duplicates)"},
+      {"-q", "", "quiet: no warnings on stderr"},
+  };
+}
+
+QualityOptions quality_options(const CommandLine& cmd) {
+  QualityOptions options;
+  options.feature_angle = cmd.number("--angle", options.feature_angle);
+  const int samples = cmd.integer("--samples", static_cast<int>(options.hausdorff.samples));
+  if (samples < 1) throw UsageError("option --samples needs a positive integer");
+  options.hausdorff.samples = static_cast<std::size_t>(samples);
+  return options;
+}
+
+QualityReport measure_input_quality(const CommandLine& cmd, const QuadModel& mesh, const QualityOptions& options) {
+  if (!cmd.has("--ref")) return measure_quality(mesh, options);
+  return measure_quality(mesh, read_input<TriMesh>(cmd, cmd.text("--ref")), options);
+}
+
 OptimizeOptions optimize_options(const CommandLine& cmd) {
   OptimizeOptions options;
   const int level = cmd.integer("--optimize", 1);

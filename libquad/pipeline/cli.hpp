@@ -15,6 +15,7 @@
 #include "optimize/regularize.hpp"
 #include "optimize/smooth.hpp"
 #include "points/points.hpp"
+#include "quality/quality.hpp"
 
 namespace lq::cli {
 
@@ -72,6 +73,14 @@ ClassifyOptions classify_options(const CommandLine& cmd);
 // --row-alignment R (PointOptions).
 std::vector<Flag> point_flags();
 PointOptions point_options(const CommandLine& cmd);
+
+// The measuring flags of quad-stats and quad-report: --ref T0, --angle DEG,
+// --samples N, --weld-tol D, -q.
+std::vector<Flag> quality_flags();
+QualityOptions quality_options(const CommandLine& cmd);
+// The quality of a tool's input quad mesh, with the Hausdorff distance to
+// the --ref surface when one is given.
+QualityReport measure_input_quality(const CommandLine& cmd, const QuadModel& mesh, const QualityOptions& options);
 
 // The optimisation flags of quadmesh and quad-smooth: --optimize L (0 none,
 // 1 fast, 2 thorough) and --iterations N (smoothing passes; overrides L's).

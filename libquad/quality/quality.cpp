@@ -53,21 +53,20 @@ class FanCuts {
   double cos_feature_ = -1;
 };
 
-struct VertexRegularity {
-  bool interior = true;
-  bool regular = true;
-  double min_fan_angle = std::numeric_limits<double>::infinity();  // radians, over its fans between model cuts
-};
-
 // Walks the outgoing halfedges of v in order (h -> opposite(prev(h))), starting
 // at a cut, and closes a fan at every cut.
-VertexRegularity judge_vertex(const PolyMesh& mesh, VertexHandle v, const FanCuts& cuts) {
+VertexValence judge_vertex(const PolyMesh& mesh, VertexHandle v, const FanCuts& cuts) {
+  VertexValence result;
+  result.valence = static_cast<int>(mesh.valence(v));
   HalfedgeHandle start;
   for (auto h : mesh.voh_range(v))
     if (cuts.cuts(h)) { start = h; break; }
-  if (!start.is_valid()) return {true, mesh.valence(v) == 4};
+  if (!start.is_valid()) {
+    result.regular = result.valence == 4;
+    return result;
+  }
 
-  VertexRegularity result{false, true};
+  result.interior = false;
   int fan_faces = 0;
   double fan_angle = 0;
   HalfedgeHandle fan_start = start;
@@ -75,14 +74,14 @@ VertexRegularity judge_vertex(const PolyMesh& mesh, VertexHandle v, const FanCut
     if (fan_faces > 0 && fan_faces != std::max(1, static_cast<int>(std::lround(fan_angle / (M_PI / 2)))))
       result.regular = false;
     if (fan_faces > 0 && cuts.cuts_model(fan_start) && cuts.cuts_model(end))
-      result.min_fan_angle = std::min(result.min_fan_angle, fan_angle);
+      result.min_fan_angle = std::min(result.min_fan_angle, fan_angle * 180 / M_PI);
     fan_faces = 0;
     fan_angle = 0;
     fan_start = end;
   };
   const Vec3& p = mesh.point(v);
   HalfedgeHandle h = start;
-  for (std::size_t step = 0, n = mesh.valence(v); step < n; ++step) {
+  for (int step = 0; step < result.valence; ++step) {
     if (step > 0 && cuts.cuts(h)) close_fan(h);
     if (!mesh.is_boundary(h)) {
       const HalfedgeHandle in = mesh.prev_halfedge_handle(h);
@@ -98,19 +97,19 @@ VertexRegularity judge_vertex(const PolyMesh& mesh, VertexHandle v, const FanCut
 
 void measure_valence(const QuadModel& model, double feature_angle, QualityReport& report) {
   const PolyMesh& mesh = model.mesh;
-  const FanCuts cuts(model, feature_angle);
+  const std::vector<VertexValence> valences = vertex_valences(model, feature_angle);
   for (auto v : mesh.vertices()) {
     if (mesh.status(v).deleted() || mesh.is_isolated(v)) continue;
-    const VertexRegularity r = judge_vertex(mesh, v, cuts);
-    const int valence = static_cast<int>(mesh.valence(v));
+    const VertexValence& r = valences[v.idx()];
     if (r.interior) {
-      ++report.valence_interior[valence];
+      ++report.valence_interior[r.valence];
       report.irregular_interior += !r.regular;
     } else {
-      ++report.valence_boundary[valence];
+      ++report.valence_boundary[r.valence];
       report.irregular_boundary += !r.regular;
-      const double degrees = r.min_fan_angle * 180 / M_PI;  // infinite without a fan between model cuts
-      if (std::isfinite(degrees) && !(report.min_fan_angle <= degrees)) report.min_fan_angle = degrees;
+      // infinite without a fan between model cuts
+      if (std::isfinite(r.min_fan_angle) && !(report.min_fan_angle <= r.min_fan_angle))
+        report.min_fan_angle = r.min_fan_angle;
     }
   }
 }
@@ -154,7 +153,30 @@ std::string json_histogram(const std::map<int, int>& histogram) {
   return out.str();
 }
 
+std::string fixed(double x, int digits = 4) {
+  if (!std::isfinite(x)) return "-";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, x);
+  return buffer;
+}
+
+std::string text_histogram(const std::map<int, int>& counts) {
+  std::string text;
+  for (const auto& [key, count] : counts)
+    text += (text.empty() ? "" : "  ") + std::to_string(key) + ":" + std::to_string(count);
+  return text.empty() ? "-" : text;
+}
+
 }  // namespace
+
+std::vector<VertexValence> vertex_valences(const QuadModel& model, double feature_angle) {
+  const PolyMesh& mesh = model.mesh;
+  const FanCuts cuts(model, feature_angle);
+  std::vector<VertexValence> valences(mesh.n_vertices());
+  for (auto v : mesh.vertices())
+    if (!mesh.status(v).deleted() && !mesh.is_isolated(v)) valences[v.idx()] = judge_vertex(mesh, v, cuts);
+  return valences;
+}
 
 double scaled_jacobian(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const Vec3 edges[4] = {b - a, c - b, d - c, a - d};
@@ -226,6 +248,35 @@ std::string to_json(const QualityReport& r) {
         << ", \"euler\": " << s.euler() << ", \"boundary_loops\": " << s.boundary_loops << "}";
   }
   out << (r.surfaces.empty() ? "]\n}\n" : "\n  ]\n}\n");
+  return out.str();
+}
+
+std::string to_table(const QualityReport& r) {
+  std::ostringstream out;
+  out << "vertices            " << r.vertices << "\n"
+      << "faces               " << r.faces << "  (by corners " << text_histogram(r.faces_by_size) << ")\n"
+      << "quads / non-quads   " << r.quads << " / " << r.non_quads << (r.all_quad() ? "  all-quad" : "") << "\n"
+      << "scaled Jacobian     min " << fixed(r.sj_min) << "  mean " << fixed(r.sj_mean) << "  p01 "
+      << fixed(r.sj_p01) << "  inverted " << r.inverted << "\n"
+      << "valence interior    " << text_histogram(r.valence_interior) << "  (irregular " << r.irregular_interior
+      << ")\n"
+      << "valence boundary    " << text_histogram(r.valence_boundary) << "  (irregular " << r.irregular_boundary
+      << ")\n";
+  if (std::isfinite(r.min_fan_angle)) {
+    // sj_min cannot exceed the sine of a fan narrower than a right angle.
+    out << "narrowest fan       " << fixed(r.min_fan_angle, 1) << " degrees";
+    if (r.min_fan_angle < 90) out << "  (sj_min at most " << fixed(r.sj_bound()) << ")";
+    out << "\n";
+  }
+  out << "non-manifold edges  " << r.nonmanifold_edges << "\n";
+  if (std::isfinite(r.hausdorff))
+    out << "hausdorff           " << r.hausdorff << "  (relative " << fixed(r.hausdorff_rel, 6) << ")\n";
+  out << "surface  faces  euler  loops\n";
+  for (const SurfaceTopology& s : r.surfaces) {
+    char line[64];
+    std::snprintf(line, sizeof line, "%7d  %5d  %5d  %5d\n", s.surface, s.faces, s.euler(), s.boundary_loops);
+    out << line;
+  }
   return out.str();
 }
 

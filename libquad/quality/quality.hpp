@@ -75,6 +75,18 @@ struct QualityOptions {
   HausdorffOptions hausdorff;
 };
 
+// The valence judgement of one vertex copy, as QualityReport counts it.
+struct VertexValence {
+  int valence = 0;       // edges; 0 for a deleted or isolated vertex
+  bool interior = true;  // no cut in its fan
+  bool regular = true;
+  // Degrees, the narrowest of its fans between model cuts (curves, boundaries,
+  // surface changes); infinite without one.
+  double min_fan_angle = std::numeric_limits<double>::infinity();
+};
+// One entry per vertex handle index (see QualityOptions::feature_angle).
+std::vector<VertexValence> vertex_valences(const QuadModel& model, double feature_angle);
+
 struct QualityReport {
   static constexpr double kUndefined = std::numeric_limits<double>::quiet_NaN();
 
@@ -134,5 +146,7 @@ std::string quality_json_fields(const QualityReport& report);
 // The whole report as one JSON object: {"mesh": {..}, "quality": {..},
 // "valence": {..}, "surfaces": [..]}.
 std::string to_json(const QualityReport& report);
+// The report as the table quad-stats prints, one figure a line.
+std::string to_table(const QualityReport& report);
 
 }  // namespace lq
