@@ -84,6 +84,8 @@ foreach(source ${tool_sources})
   add_executable(${tool} ${source})
   target_link_libraries(${tool} PRIVATE lq_pipeline)
 endforeach()
+# quad-report, the HTML report: its viewer is bundled from npm (needs node and npm).
+add_subdirectory(tools/report)
 
 # The driver of the stress suite (bench/stress).
 add_executable(lq-stress bench/stress.cpp)
