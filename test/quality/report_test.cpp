@@ -40,6 +40,17 @@ TEST_CASE("report of a quad box", "[quality][report]") {
   CHECK(std::isnan(r.hausdorff_rel));  // no reference
 }
 
+TEST_CASE("the table of a quad box, as quad-stats prints it", "[quality][report]") {
+  const QuadModel box = build_model<PolyMesh>(test::pair_triangles(shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1), 3)));
+  const std::string table = to_table(measure_quality(box));
+  CHECK(table.rfind("vertices            56\nfaces               54  (by corners 4:54)\n"
+                    "quads / non-quads   54 / 0  all-quad\n"
+                    "scaled Jacobian     min 1.0000  mean 1.0000  p01 1.0000  inverted 0\n", 0) == 0);
+  CHECK(table.find("hausdorff") == std::string::npos);  // no reference
+  CHECK(table.find("surface  faces  euler  loops\n") != std::string::npos);
+  CHECK(table.substr(table.size() - 29) == "      5      9      1      1\n");  // the last of 6 surfaces, a disk
+}
+
 TEST_CASE("sj statistics: minimum, mean, nearest-rank 1st percentile", "[quality][report]") {
   MeshSoup soup = grid_20_by_10();
   // Pull two grid corners inwards: their quads become kites, all others stay squares.

@@ -47,6 +47,23 @@ TEST_CASE("a pentagon of 5 quads: one valence-5 interior vertex", "[quality][val
   CHECK(r.irregular_boundary == 0);  // 108-degree corners with one quad, midpoints with two in 180
 }
 
+TEST_CASE("per vertex: the pentagon's centre is its one irregular vertex", "[quality][valence]") {
+  const QuadModel pentagon = build_model<PolyMesh>(polygon_of_quads(5));
+  const std::vector<VertexValence> valences = vertex_valences(pentagon, QualityOptions().feature_angle);
+  REQUIRE(valences.size() == pentagon.mesh.n_vertices());
+  int irregular = 0;
+  for (auto v : pentagon.mesh.vertices()) {
+    const VertexValence& r = valences[v.idx()];
+    CHECK(r.valence == static_cast<int>(pentagon.mesh.valence(v)));
+    if (r.regular) continue;
+    ++irregular;
+    CHECK(r.interior);
+    CHECK(r.valence == 5);
+    CHECK(pentagon.mesh.point(v).norm() == Approx(0).margin(1e-12));
+  }
+  CHECK(irregular == 1);
+}
+
 TEST_CASE("a triangle of 3 quads: one valence-3 interior vertex", "[quality][valence]") {
   const QualityReport r = measure_quality(build_model<PolyMesh>(polygon_of_quads(3)));
   CHECK(r.valence_interior == std::map<int, int>{{3, 1}});
