@@ -21,14 +21,9 @@ const MARKERS = { 3: 0x1f4fff, 5: 0xd000d0, other: 0x000000, boundary: 0xff8c00 
 function sjColor(sj, target = new THREE.Color()) {
   if (sj === null) return target.copy(NOT_QUAD);
   if (sj <= 0) return target.copy(INVERTED);
-  for (let i = 1; i < SJ_STOPS.length; ++i) {
-    const [x1, c1] = SJ_STOPS[i];
-    if (sj <= x1 || i === SJ_STOPS.length - 1) {
-      const [x0, c0] = SJ_STOPS[i - 1];
-      return target.set(c0).lerp(new THREE.Color(c1), Math.min(1, (sj - x0) / (x1 - x0)));
-    }
-  }
-  return target;
+  const x = Math.min(sj, 1), i = SJ_STOPS.findIndex(([stop]) => x <= stop);  // i >= 1: x > 0
+  const [x0, c0] = SJ_STOPS[i - 1], [x1, c1] = SJ_STOPS[i];
+  return target.set(c0).lerp(new THREE.Color(c1), (x - x0) / (x1 - x0));
 }
 
 // Surfaces in well-separated hues (golden-ratio steps).
@@ -38,7 +33,7 @@ function surfaceColor(id, target = new THREE.Color()) {
 }
 
 function element(tag, attributes = {}, parent = null, text = null) {
-  const svg = ['svg', 'rect', 'text', 'line', 'g', 'title'].includes(tag);
+  const svg = ['svg', 'rect', 'text', 'line', 'title'].includes(tag);
   const e = svg ? document.createElementNS('http://www.w3.org/2000/svg', tag) : document.createElement(tag);
   for (const [key, value] of Object.entries(attributes)) e.setAttribute(key, value);
   if (text !== null) e.textContent = text;
@@ -285,8 +280,10 @@ function buildView() {
 
   const surface = buildSurface();
   const layers = { surface, edges: buildEdges(), curves: buildCurves(), irregular: buildIrregular() };
-  if (data.labels.length) layers.labels = buildLabels();
-  layers.labels && (layers.labels.visible = false);
+  if (data.labels.length) {
+    layers.labels = buildLabels();
+    layers.labels.visible = false;
+  }
   Object.values(layers).forEach((layer) => scene.add(layer));
 
   const controls = new OrbitControls(camera, renderer.domElement);
