@@ -88,6 +88,8 @@ foreach(source ${tool_sources})
   target_link_libraries(${tool} PRIVATE lq_pipeline)
   install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
+# quad-report, the HTML report: its viewer is bundled from npm (needs node and npm).
+add_subdirectory(tools/report)
 
 # The driver of the stress suite (bench/stress).
 add_executable(lq-stress bench/stress.cpp)
