@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <climits>
 #include <map>
+#include <numeric>
 #include <unordered_map>
 
 #include "io/parse.hpp"
@@ -261,9 +262,22 @@ MeshSoup read_msh(std::string_view data, const std::string& name) {
   }
   if (!has_nodes) in.fail_file("no $Nodes section");
 
+  // Points in increasing tag order (the order of appearance in files Gmsh
+  // writes), so that point indices, and the sidecar records that use them,
+  // survive a round trip through our writer, which writes index + 1 as tag.
+  if (!std::is_sorted(nodes.tags.begin(), nodes.tags.end())) {
+    std::vector<std::size_t> order(nodes.tags.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return nodes.tags[a] < nodes.tags[b]; });
+    Nodes sorted;
+    sorted.tags.reserve(order.size());
+    sorted.points.reserve(order.size());
+    for (std::size_t i : order) sorted.tags.push_back(nodes.tags[i]), sorted.points.push_back(nodes.points[i]);
+    nodes = std::move(sorted);
+  }
   MeshSoup soup;
   soup.points = std::move(nodes.points);
-  // Node tags may be sparse and in any order: a dense table when they are compact enough.
+  // Node tags may be sparse: a dense table when they are compact enough.
   long long max_tag = 0;
   for (long long t : nodes.tags) {
     if (t <= 0) in.fail_file("node tag " + std::to_string(t) + " (tags start at 1)");
@@ -401,8 +415,6 @@ void write_msh(std::ostream& out, const MeshSoup& soup, bool binary) {
   close("Entities");
 
   text += "$Nodes\n";
-  std::vector<std::size_t> node_tag(soup.points.size());
-  std::size_t next_tag = 1;
   std::size_t node_blocks = 0;
   for (const auto& [key, e] : entities) node_blocks += !e.nodes.empty();
   for (std::size_t v : {node_blocks, soup.points.size(), std::size_t{1}, soup.points.size()}) emit.put(std::uint64_t{v});
@@ -415,8 +427,7 @@ void write_msh(std::ostream& out, const MeshSoup& soup, bool binary) {
     emit.put(std::uint64_t{e.nodes.size()});
     emit.end_line();
     for (int v : e.nodes) {
-      node_tag[v] = next_tag++;
-      emit.put(std::uint64_t{node_tag[v]});
+      emit.put(std::uint64_t(v) + 1);
       emit.end_line();
     }
     for (int v : e.nodes) {
@@ -450,11 +461,11 @@ void write_msh(std::ostream& out, const MeshSoup& soup, bool binary) {
     }
   };
   auto face_nodes = [&](std::size_t f) {
-    for (std::size_t i = 0; i < soup.face_size(f); ++i) emit.put(std::uint64_t{node_tag[soup.face(f)[i]]});
+    for (std::size_t i = 0; i < soup.face_size(f); ++i) emit.put(std::uint64_t(soup.face(f)[i]) + 1);
   };
   auto line_nodes = [&](std::size_t l) {
-    emit.put(std::uint64_t{node_tag[soup.lines[l][0]]});
-    emit.put(std::uint64_t{node_tag[soup.lines[l][1]]});
+    emit.put(std::uint64_t(soup.lines[l][0]) + 1);
+    emit.put(std::uint64_t(soup.lines[l][1]) + 1);
   };
   for (const auto& [key, e] : entities) {
     block(e, kLine, e.lines, line_nodes);

@@ -125,17 +125,20 @@ namespace {
 const double kNodeXYZ[5][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {2, 0, 0}};
 const long long kNodeTag[5] = {10, 3, 42, 7, 100};
 
+// Points come in increasing tag order: node i of kNodeTag is point kRank[i].
+const int kRank[5] = {2, 0, 3, 1, 4};
+
 void check_mesh(const MeshSoup& soup) {
   REQUIRE(soup.points.size() == 5);
   REQUIRE(soup.num_faces() == 3);
-  CHECK(soup.points[2] == Vec3(1, 1, 0));
-  CHECK(std::vector<int>(soup.face(0), soup.face(0) + 3) == std::vector<int>{0, 1, 2});
+  for (int i = 0; i < 5; ++i) CHECK(soup.points[kRank[i]] == Vec3(kNodeXYZ[i][0], kNodeXYZ[i][1], kNodeXYZ[i][2]));
+  CHECK(std::vector<int>(soup.face(0), soup.face(0) + 3) == std::vector<int>{kRank[0], kRank[1], kRank[2]});
   CHECK(soup.face_size(2) == 4);
   // Tags 3 and 7 become ids 0 and 1 in increasing tag order.
   CHECK(soup.face_surface == std::vector<int>{1, 1, 0});
   CHECK(soup.surface_names == std::vector<std::string>{"3", "7"});
   REQUIRE(soup.lines.size() == 1);
-  CHECK(soup.lines[0] == std::array<int, 2>{1, 4});
+  CHECK(soup.lines[0] == std::array<int, 2>{kRank[1], kRank[4]});
   CHECK(soup.line_tag == std::vector<int>{5});
 }
 

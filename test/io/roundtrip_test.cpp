@@ -110,7 +110,7 @@ TEST_CASE("STL round trip, ASCII and binary", "[io][stl]") {
   }
 }
 
-TEST_CASE("MSH 4.1 round trip, ASCII and binary, with lines and names", "[io][msh]") {
+TEST_CASE("MSH 4.1 round trip, ASCII and binary, with lines, names and point indices", "[io][msh]") {
   MeshSoup soup = shapes::two_boxes(2);
   soup.surface_names.assign(11, "");
   soup.surface_names[2] = "inlet";
@@ -125,7 +125,10 @@ TEST_CASE("MSH 4.1 round trip, ASCII and binary, with lines and names", "[io][ms
     CHECK(text.find("2 3 \"inlet\"") != std::string::npos);
     CHECK(text.find("2 1 \"surface_0\"") != std::string::npos);
     const MeshSoup back = read_mesh(path);
-    CHECK(back.points.size() == soup.points.size());
+    // Point indices survive, though nodes are written by entity: the sidecar
+    // records beside the file refer to them.
+    CHECK(back.points == soup.points);
+    CHECK(back.lines == soup.lines);
     CHECK(same_faces(soup, back));  // faces come in surface order already
     CHECK(back.face_surface == soup.face_surface);
     CHECK(back.surface_names[4] == "5");  // the entity tag, id + 1
