@@ -49,6 +49,7 @@ MeshSoup parse(std::string_view data, Format format, const std::string& name) {
     case Format::OFF: return io::read_off(data, name);
     case Format::PLY: return io::read_ply(data, name);
     case Format::MSH: return io::read_msh(data, name);
+    case Format::CAD: throw InputError(name + ": a CAD model is read from a file, not a stream");
     case Format::Auto: break;
   }
   throw InputError(name + ": no mesh format given");
@@ -61,18 +62,20 @@ Format format_from_path(const std::string& path) {
   const std::size_t slash = path.find_last_of('/');
   const std::size_t dot = path.find_last_of('.');
   if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
-    throw InputError(path + ": no file extension to tell the mesh format (.stl .obj .off .ply .msh)");
+    throw InputError(path + ": no file extension to tell the mesh format (.stl .obj .off .ply .msh, CAD: .step .iges .brep .geo)");
   const std::string extension = path.substr(dot + 1);
   static const std::pair<const char*, Format> kExtensions[] = {
       {"stl", Format::STL}, {"obj", Format::OBJ}, {"off", Format::OFF}, {"ply", Format::PLY}, {"msh", Format::MSH}};
   for (const auto& [name, format] : kExtensions)
     if (io::iequals(extension, name)) return format;
-  throw InputError(path + ": unknown mesh format '." + extension + "' (.stl .obj .off .ply .msh)");
+  if (is_cad_path(path)) return Format::CAD;
+  throw InputError(path + ": unknown mesh format '." + extension + "' (.stl .obj .off .ply .msh, CAD: .step .iges .brep .geo)");
 }
 
 MeshSoup read_mesh(const std::string& path, const ReadOptions& options) {
   const Format format = resolve(options.format, path);
   if (path == "-") return read_mesh(std::cin, format, "<stdin>");
+  if (format == Format::CAD) return read_cad(path, options.cad);
   const std::string data = read_file(path);
   return parse(data, format, path);
 }
@@ -91,6 +94,7 @@ void write_mesh(std::ostream& out, const MeshSoup& soup, Format format, bool bin
     case Format::OFF: io::write_off(out, soup); break;
     case Format::PLY: io::write_ply(out, soup, binary); break;
     case Format::MSH: io::write_msh(out, soup, binary); break;
+    case Format::CAD: throw InputError("CAD files are read only: write .msh, .obj, .off, .ply or .stl");
   }
 }
 

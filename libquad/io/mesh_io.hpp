@@ -7,10 +7,12 @@
 #include <string>
 
 #include "core/soup.hpp"
+#include "io/cad.hpp"
 
 namespace lq {
 
-enum class Format { Auto, STL, OBJ, OFF, PLY, MSH };
+// CAD: a CAD file Gmsh triangulates (io/cad.hpp); read only, from a file.
+enum class Format { Auto, STL, OBJ, OFF, PLY, MSH, CAD };
 
 // The format named by a path's extension (case-insensitive); "-" is OBJ.
 // Throws InputError for an unknown extension.
@@ -18,6 +20,7 @@ Format format_from_path(const std::string& path);
 
 struct ReadOptions {
   Format format = Format::Auto;  // Auto: from the extension, OBJ on stdin
+  CadOptions cad;                // how fine a CAD file is triangulated
 };
 
 // Reads a mesh file, or standard input when path is "-".

@@ -94,9 +94,10 @@ template <class Mesh>
 ModelT<Mesh> read_model(const std::string& path, const ModelReadOptions& options, BuildReport* report) {
   ReadOptions read;
   read.format = options.format;
+  read.cad = options.cad;
   const MeshSoup soup = read_mesh(path, read);
   std::vector<std::string> records = soup.sidecar;
-  if (records.empty() && path != "-") {
+  if (records.empty() && path != "-" && !is_cad_path(path)) {  // a CAD model has no records beside it
     const std::string side = sidecar_path(path);
     if (std::ifstream(side).good()) records = read_lines(side);
   }

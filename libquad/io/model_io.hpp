@@ -12,6 +12,7 @@ namespace lq {
 
 struct ModelReadOptions {
   Format format = Format::Auto;
+  CadOptions cad;  // a CAD file: how fine Gmsh triangulates it
   BuildOptions build;
 };
 

@@ -93,6 +93,9 @@ template <class Mesh>
 ModelT<Mesh> read_input(const CommandLine& cmd, const std::string& path) {
   ModelReadOptions options;
   options.build.weld_tolerance = cmd.number("--weld-tol", 0);
+  // A CAD file is triangulated for the size the quads will have.
+  options.cad.size = cmd.number("--size", 0);
+  options.cad.size_rel = cmd.number("--size-rel", options.cad.size_rel);
   BuildReport report;
   ModelT<Mesh> model = read_model<Mesh>(path, options, &report);
   if (!cmd.quiet())

@@ -4,8 +4,13 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
+#include <sys/stat.h>
+#include <sys/wait.h>
 
 #include "pipeline/pipeline.hpp"
 #include "test_support.hpp"
@@ -68,6 +73,30 @@ inline void check_bars(const Meshed& m, const std::string& name, double max_haus
     REQUIRE(sheets_after.count(curve));
     CHECK(sheets_after.at(curve) == counts);
   }
+}
+
+// The tools as users run them: a shell command's exit code, a fresh folder,
+// a file's bytes.
+inline int shell(const std::string& command) {
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+inline std::string temp_dir() {
+  char pattern[] = "/tmp/lq-e2e-XXXXXX";
+  return mkdtemp(pattern);
+}
+
+inline std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+inline bool exists(const std::string& path) {
+  struct stat st;
+  return stat(path.c_str(), &st) == 0;
 }
 
 inline Meshed mesh_file(const std::string& path, double size_rel, Method method = Method::frontal) {

@@ -20,32 +20,6 @@ using namespace lq;
 using namespace lq::testing;
 using namespace lq::e2e;
 
-namespace {
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-int shell(const std::string& command) {
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string temp_dir() {
-  char pattern[] = "/tmp/lq-e2e-XXXXXX";
-  return mkdtemp(pattern);
-}
-
-bool exists(const std::string& path) {
-  struct stat st;
-  return stat(path.c_str(), &st) == 0;
-}
-
-}  // namespace
-
 TEST_CASE("bundled models mesh to valid all-quad meshes", "[e2e]") {
   for (const std::string& path : models_in(LQ_SOURCE_DIR "/models"))
     for (Method method : {Method::frontal, Method::direct}) check_bars(mesh_file(path, 0.01, method), path);

@@ -1,0 +1,306 @@
+#include "io/cad.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+#include <cstdio>
+#include <fcntl.h>
+#include <string_view>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <unordered_map>
+
+#include "core/error.hpp"
+#include "io/parse.hpp"
+
+#ifdef LQ_WITH_GMSH
+#include <gmsh.h>
+#endif
+
+namespace lq {
+
+bool is_cad_path(const std::string& path) {
+  const std::size_t dot = path.find_last_of('.');
+  if (dot == std::string::npos || path.find('/', dot) != std::string::npos) return false;
+  const std::string_view extension = std::string_view(path).substr(dot + 1);
+  for (const char* cad : {"step", "stp", "iges", "igs", "brep", "geo"})
+    if (io::iequals(extension, cad)) return true;
+  return false;
+}
+
+#ifndef LQ_WITH_GMSH
+
+bool cad_input_available() { return false; }
+
+MeshSoup read_cad(const std::string& path, const CadOptions&) {
+  throw InputError(path +
+                   ": CAD input needs libquad built with Gmsh's library: install libgmsh-dev (scripts/setup "
+                   "does) and configure with -DLQ_WITH_GMSH=ON");
+}
+
+#else
+
+bool cad_input_available() { return true; }
+
+namespace {
+
+// Gmsh's library is one global state: initialised for one read, finalised
+// whatever happens. OpenCASCADE prints its own errors on standard output,
+// which may be the pipe our mesh goes to, so standard output goes to
+// /dev/null meanwhile; the error comes back as one InputError instead.
+class GmshSession {
+ public:
+  GmshSession() {
+    std::fflush(stdout);
+    saved_stdout_ = ::dup(STDOUT_FILENO);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) {
+      ::dup2(null, STDOUT_FILENO);
+      ::close(null);
+    }
+    gmsh::initialize(0, nullptr, false);  // no user configuration files: runs do not depend on them
+    gmsh::option::setNumber("General.Terminal", 0);
+    // One thread: the runs are reproducible, and Gmsh 4.8's parallel surface
+    // meshing corrupts its heap on some models (Kurbelwelle.stp).
+    gmsh::option::setNumber("General.NumThreads", 1);
+    gmsh::option::setNumber("Mesh.MaxNumThreads2D", 1);
+  }
+  ~GmshSession() {
+    gmsh::finalize();
+    std::fflush(stdout);
+    if (saved_stdout_ >= 0) {
+      ::dup2(saved_stdout_, STDOUT_FILENO);
+      ::close(saved_stdout_);
+    }
+  }
+  GmshSession(const GmshSession&) = delete;
+  GmshSession& operator=(const GmshSession&) = delete;
+
+ private:
+  int saved_stdout_ = -1;
+};
+
+// The nodes of every entity, as soup points: Gmsh node tag -> point index.
+std::unordered_map<std::size_t, int> read_nodes(MeshSoup& soup) {
+  std::vector<std::size_t> tags;
+  std::vector<double> coords, parametric;
+  gmsh::model::mesh::getNodes(tags, coords, parametric, -1, -1, false, false);
+  std::unordered_map<std::size_t, int> index;
+  index.reserve(tags.size());
+  soup.points.reserve(tags.size());
+  for (std::size_t i = 0; i < tags.size(); ++i) {
+    const Vec3 p(coords[3 * i], coords[3 * i + 1], coords[3 * i + 2]);
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) continue;
+    index.emplace(tags[i], static_cast<int>(soup.points.size()));
+    soup.points.push_back(p);
+  }
+  return index;
+}
+
+// The elements of one type (2: triangle, 1: line) on the entities of a
+// dimension, by increasing entity tag, each with its entity tag.
+template <class Add>
+void for_each_element(int dim, int type, int nodes_per_element, const Add& add) {
+  gmsh::vectorpair entities;
+  gmsh::model::getEntities(entities, dim);
+  std::sort(entities.begin(), entities.end());
+  for (const auto& [entity_dim, tag] : entities) {
+    std::vector<std::size_t> elements, nodes;
+    gmsh::model::mesh::getElementsByType(type, elements, nodes, tag);
+    for (std::size_t e = 0; e < elements.size(); ++e) add(tag, &nodes[nodes_per_element * e]);
+  }
+}
+
+MeshSoup triangulate(const std::string& path, const CadOptions& options) {
+  gmsh::open(path);
+  double x0, y0, z0, x1, y1, z1;
+  gmsh::model::getBoundingBox(-1, -1, x0, y0, z0, x1, y1, z1);
+  const double diagonal = std::sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0) + (z1 - z0) * (z1 - z0));
+  if (!(diagonal > 0) || !std::isfinite(diagonal)) throw InputError(path + ": the CAD model is empty");
+  const double h = options.size > 0 ? options.size : options.size_rel * diagonal;
+  gmsh::option::setNumber("Mesh.MeshSizeMax", options.triangle_fraction * h);
+  gmsh::model::mesh::generate(2);
+
+  MeshSoup soup;
+  const std::unordered_map<std::size_t, int> index = read_nodes(soup);
+  const auto point = [&](std::size_t tag) {
+    const auto it = index.find(tag);
+    if (it == index.end()) throw InputError(path + ": Gmsh's mesh refers to a node it does not have");
+    return it->second;
+  };
+  // Surfaces numbered 0..n-1 by increasing tag and named by it, as the MSH
+  // reader does with an MSH file of the same mesh.
+  std::unordered_map<int, int> surface_of_tag;
+  for_each_element(2, 2, 3, [&](int tag, const std::size_t* nodes) {
+    const auto [it, added] = surface_of_tag.emplace(tag, static_cast<int>(soup.surface_names.size()));
+    if (added) soup.surface_names.push_back(std::to_string(tag));
+    soup.add_face({point(nodes[0]), point(nodes[1]), point(nodes[2])}, it->second);
+  });
+  for_each_element(1, 1, 2, [&](int tag, const std::size_t* nodes) {
+    soup.lines.push_back({point(nodes[0]), point(nodes[1])});
+    soup.line_tag.push_back(tag);
+  });
+  if (soup.num_faces() == 0) throw InputError(path + ": Gmsh made no surface triangles of it (a model without faces?)");
+  return soup;
+}
+
+// The soup through a pipe: the child that ran Gmsh writes it, the parent
+// reads it back. Plain native-endian bytes: both ends are this program.
+class Blob {
+ public:
+  template <class T>
+  void put(const std::vector<T>& items) {
+    put_size(items.size());
+    bytes_.append(reinterpret_cast<const char*>(items.data()), items.size() * sizeof(T));
+  }
+  void put(const std::string& text) {
+    put_size(text.size());
+    bytes_ += text;
+  }
+  void put_size(std::uint64_t n) { bytes_.append(reinterpret_cast<const char*>(&n), sizeof n); }
+  const std::string& bytes() const { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+class BlobReader {
+ public:
+  explicit BlobReader(std::string_view bytes) : rest_(bytes) {}
+  template <class T>
+  void get(std::vector<T>& items) {
+    const std::uint64_t n = get_size();
+    if (n > rest_.size() / sizeof(T)) throw std::runtime_error("truncated");
+    items.resize(n);
+    std::memcpy(items.data(), rest_.data(), n * sizeof(T));
+    rest_.remove_prefix(n * sizeof(T));
+  }
+  void get(std::string& text) {
+    const std::uint64_t n = get_size();
+    if (n > rest_.size()) throw std::runtime_error("truncated");
+    text.assign(rest_.data(), n);
+    rest_.remove_prefix(n);
+  }
+  std::uint64_t get_size() {
+    std::uint64_t n;
+    if (rest_.size() < sizeof n) throw std::runtime_error("truncated");
+    std::memcpy(&n, rest_.data(), sizeof n);
+    rest_.remove_prefix(sizeof n);
+    return n;
+  }
+
+ private:
+  std::string_view rest_;
+};
+
+std::string encode(const MeshSoup& soup) {
+  Blob blob;
+  blob.put(soup.points);
+  blob.put(soup.face_vertices);
+  blob.put(soup.face_offsets);
+  blob.put(soup.face_surface);
+  blob.put_size(soup.surface_names.size());
+  for (const std::string& name : soup.surface_names) blob.put(name);
+  blob.put(soup.lines);
+  blob.put(soup.line_tag);
+  return blob.bytes();
+}
+
+MeshSoup decode(std::string_view bytes) {
+  BlobReader in(bytes);
+  MeshSoup soup;
+  in.get(soup.points);
+  in.get(soup.face_vertices);
+  in.get(soup.face_offsets);
+  in.get(soup.face_surface);
+  soup.surface_names.resize(in.get_size());
+  for (std::string& name : soup.surface_names) in.get(name);
+  in.get(soup.lines);
+  in.get(soup.line_tag);
+  return soup;
+}
+
+void write_all(int fd, const std::string& bytes) {
+  for (std::size_t done = 0; done < bytes.size();) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return;
+    done += static_cast<std::size_t>(n);
+  }
+}
+
+// Runs Gmsh in a child process: a crash inside Gmsh's library (4.8 has some,
+// e.g. its curvature sizing on Kurbelwelle.stp) then becomes an error of
+// this one input instead of killing the run. The child sends back a status
+// byte ('+' soup, '-' error text) and the payload.
+MeshSoup triangulate_apart(const std::string& path, const CadOptions& options) {
+  int fds[2];
+  if (::pipe(fds) != 0) throw InputError(path + ": cannot start Gmsh: " + std::strerror(errno));
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const pid_t child = ::fork();
+  if (child < 0) {
+    ::close(fds[0]), ::close(fds[1]);
+    throw InputError(path + ": cannot start Gmsh: " + std::strerror(errno));
+  }
+  if (child == 0) {
+    ::close(fds[0]);
+    std::string message;
+    try {
+      GmshSession session;
+      try {
+        message = '+' + encode(triangulate(path, options));
+      } catch (const std::string& gmsh_error) {  // Gmsh's library throws its last error as a string
+        message = "-Gmsh: " + gmsh_error;
+      }
+    } catch (const std::exception& e) {
+      message = std::string("-") + e.what();
+    }
+    write_all(fds[1], message);
+    ::_exit(0);  // no destructors or atexit handlers of the parent's state
+  }
+  ::close(fds[1]);
+  std::string reply;
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    reply.append(buffer, static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status))
+    throw InputError(path + ": Gmsh crashed while triangulating it (signal " + std::to_string(WTERMSIG(status)) + ")");
+  if (reply.empty()) throw InputError(path + ": Gmsh ended without a result");
+  if (reply[0] == '-') {
+    std::string cause = reply.substr(1);
+    // Errors raised by our own checks already name the file.
+    if (cause.rfind(path + ": ", 0) == 0) cause.erase(0, path.size() + 2);
+    throw InputError(path + ": " + cause);
+  }
+  try {
+    return decode(std::string_view(reply).substr(1));
+  } catch (const std::runtime_error&) {
+    throw InputError(path + ": Gmsh's result came back truncated");
+  }
+}
+
+}  // namespace
+
+MeshSoup read_cad(const std::string& path, const CadOptions& options) {
+  struct stat info;
+  if (::stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode) || ::access(path.c_str(), R_OK) != 0)
+    throw InputError(path + ": cannot open the CAD file");
+  return triangulate_apart(path, options);
+}
+
+#endif
+
+}  // namespace lq

@@ -1,0 +1,101 @@
+// CAD input through Gmsh's library, on the .geo models we write ourselves
+// (models/): surfaces and curves as the CAD model has them.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "core/build.hpp"
+#include "core/error.hpp"
+#include "io/cad.hpp"
+#include "io/mesh_io.hpp"
+#include "io_test_util.hpp"
+
+using namespace lq;
+using lq::test::temp_path;
+using lq::test::write_file;
+
+namespace {
+
+const std::string kModels = LQ_SOURCE_DIR "/models/";
+
+std::set<int> distinct(const std::vector<int>& values) { return {values.begin(), values.end()}; }
+
+// Undirected edge -> the faces on it.
+std::map<std::pair<int, int>, int> faces_per_edge(const MeshSoup& soup) {
+  std::map<std::pair<int, int>, int> count;
+  for (std::size_t f = 0; f < soup.num_faces(); ++f)
+    for (std::size_t i = 0; i < soup.face_size(f); ++i) {
+      const int a = soup.face(f)[i], b = soup.face(f)[(i + 1) % soup.face_size(f)];
+      ++count[{std::min(a, b), std::max(a, b)}];
+    }
+  return count;
+}
+
+}  // namespace
+
+TEST_CASE("CAD files are told by their extension", "[io][cad]") {
+  for (const char* path : {"a.step", "b.STP", "c.iges", "d.igs", "e.brep", "dir.x/f.geo"}) {
+    CHECK(is_cad_path(path));
+    CHECK(format_from_path(path) == Format::CAD);
+  }
+  for (const char* path : {"a.stl", "b.msh", "step", "dir.step/file", "x.geom"}) CHECK_FALSE(is_cad_path(path));
+  CHECK_THROWS_AS(write_mesh(temp_path("out.step"), MeshSoup{}), InputError);
+}
+
+TEST_CASE("without Gmsh's library a CAD file is refused with the way to enable it", "[io][cad]") {
+  if (cad_input_available()) SUCCEED("built with Gmsh: the other CAD tests apply");
+  else CHECK_THROWS_WITH(read_mesh(kModels + "box_minus_cylinder.geo"),
+                         Catch::Contains("box_minus_cylinder.geo") && Catch::Contains("libgmsh-dev") &&
+                             Catch::Contains("LQ_WITH_GMSH"));
+}
+
+TEST_CASE("a box minus a cylinder: a surface per CAD face, a curve per CAD edge", "[io][cad]") {
+  if (!cad_input_available()) return;
+  const MeshSoup soup = read_mesh(kModels + "box_minus_cylinder.geo");
+  // 6 box faces (two with the hole) and the cylinder's; 12 box edges, 2
+  // circles and the cylinder's seam.
+  CHECK(soup.surface_names.size() == 7);
+  CHECK(distinct(soup.face_surface).size() == 7);
+  CHECK(distinct(soup.line_tag).size() == 15);
+  // Closed and manifold: every edge has two faces.
+  for (const auto& [edge, faces] : faces_per_edge(soup)) REQUIRE(faces == 2);
+  // Sized for the default quads, 1% of the diagonal (3): no edge above 0.75 of it (Gmsh's tolerance aside).
+  for (std::size_t f = 0; f < soup.num_faces(); ++f)
+    for (int i = 0; i < 3; ++i)
+      CHECK((soup.points[soup.face(f)[i]] - soup.points[soup.face(f)[(i + 1) % 3]]).norm() < 1.5 * 0.75 * 0.03);
+  BuildReport report;
+  const Model model = build_model<TriMesh>(soup, {}, &report);
+  CHECK(report.nonmanifold_edges == 0);
+  CHECK(report.flipped_faces == 0);  // Gmsh orients each CAD face's triangles one way
+}
+
+TEST_CASE("two glued blocks: the shared face's curves carry three surfaces", "[io][cad]") {
+  if (!cad_input_available()) return;
+  ReadOptions coarse;
+  coarse.cad.size_rel = 0.05;
+  const MeshSoup soup = read_mesh(kModels + "two_blocks.geo", coarse);
+  // Block 1's faces, the glued face split into its part under block 2 and
+  // the rest, and block 2's five other faces.
+  CHECK(distinct(soup.face_surface).size() == 12);
+  std::set<std::pair<int, int>> line_edges;
+  for (const auto& l : soup.lines) line_edges.insert({std::min(l[0], l[1]), std::max(l[0], l[1])});
+  int nonmanifold = 0;
+  for (const auto& [edge, faces] : faces_per_edge(soup)) {
+    REQUIRE(faces <= 3);
+    if (faces == 3) {
+      ++nonmanifold;
+      CHECK(line_edges.count(edge));  // on a CAD edge: conforming where the volumes meet
+    }
+  }
+  CHECK(nonmanifold > 0);
+}
+
+TEST_CASE("CAD files Gmsh cannot read give an InputError that names them", "[io][cad]") {
+  CHECK_THROWS_WITH(read_mesh(temp_path("missing.step")), Catch::Contains("missing.step"));
+  if (!cad_input_available()) return;
+  CHECK_THROWS_WITH(read_mesh(write_file("garbage.step", "solid nonsense\n")),
+                    Catch::Contains("garbage.step") && Catch::Contains("Gmsh"));
+  CHECK_THROWS_WITH(read_mesh(write_file("empty.geo", "// nothing\n")), Catch::Contains("empty.geo"));
+}
