@@ -20,6 +20,19 @@ find_package(Boost 1.74 REQUIRED)
 # cmake/FindCHOLMOD.cmake, which the installed package uses too.
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 find_package(CHOLMOD REQUIRED)
+# Gmsh's library (Debian's libgmsh-dev) reads CAD files (io/cad.hpp); without
+# it, CAD input is refused with a message that says how to enable it.
+find_path(GMSH_INCLUDE_DIR gmsh.h)
+find_library(GMSH_LIBRARY gmsh)
+if(GMSH_INCLUDE_DIR AND GMSH_LIBRARY)
+  set(gmsh_found ON)
+else()
+  set(gmsh_found OFF)
+endif()
+option(LQ_WITH_GMSH "Read CAD files (.step .iges .brep .geo) through Gmsh's library" ${gmsh_found})
+if(LQ_WITH_GMSH AND NOT gmsh_found)
+  message(FATAL_ERROR "LQ_WITH_GMSH needs Gmsh's library: install libgmsh-dev (scripts/setup does)")
+endif()
 
 add_compile_options(-Wall -Wextra)
 # OpenMesh's headers are not ours: include them as system headers so their
@@ -69,6 +82,11 @@ endfunction()
 
 lq_module(core)
 lq_module(io lq_core)
+if(LQ_WITH_GMSH)
+  target_include_directories(lq_io SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
+  target_link_libraries(lq_io PUBLIC ${GMSH_LIBRARY})
+  target_compile_definitions(lq_io PRIVATE LQ_WITH_GMSH)
+endif()
 lq_module(classify lq_core)
 lq_module(quality lq_core)
 lq_module(field lq_core lq_quality CHOLMOD::CHOLMOD)
