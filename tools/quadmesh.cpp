@@ -4,6 +4,8 @@
 #include <iostream>
 
 #include "core/stopwatch.hpp"
+#include "io/model_io.hpp"
+#include "optimize/second_order.hpp"
 #include "pipeline/cli.hpp"
 #include "pipeline/pipeline.hpp"
 
@@ -14,9 +16,14 @@ int main(int argc, char** argv) {
     for (const lq::cli::Flag& f : lq::cli::point_flags()) flags.push_back(f);
     flags.push_back({"--seed", "S", "seed of the random labels (default 1)"});
     for (const lq::cli::Flag& f : lq::cli::optimize_flags()) flags.push_back(f);
+    flags.push_back({"--order", "N", "1: linear quads (default); 2: second order, a node in the middle of every edge, on T0 (MSH output)"});
     lq::cli::CommandLine cmd("quadmesh", "IN -o OUT [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;
     if (cmd.positional().empty()) throw lq::cli::UsageError("no input file (see --help)");
+    const int order = cmd.integer("--order", 1);
+    if (order != 1 && order != 2) throw lq::cli::UsageError("--order: 1 or 2, not " + cmd.text("--order"));
+    if (order == 2 && lq::format_from_path(cmd.text("-o", "-")) != lq::Format::MSH)
+      throw lq::cli::UsageError("--order 2 writes second-order elements, which only MSH holds: -o OUT.msh");
 
     lq::PipelineOptions options;
     const std::string method = cmd.text("--method", "frontal");
@@ -38,12 +45,21 @@ int main(int argc, char** argv) {
     options.size = lq::size_options(cmd, model);
     stats.time.push_back({"read", clock.lap()});
     const bool measure = cmd.has("--stats") || cmd.has("-v");
-    const lq::Model input = measure ? model : lq::Model{};
+    const lq::Model input = measure || order == 2 ? model : lq::Model{};
 
     const lq::QuadModel quads = lq::run_pipeline(std::move(model), options, stats);
     clock.lap();
     progress("write", 0.95);
-    lq::cli::write_output(cmd, quads);
+    if (order == 2) {
+      lq::Model t0 = input;  // the surface the middle nodes go onto, classified as the pipeline did
+      lq::cli::classify_input(cmd, t0);
+      lq::MeshSoup soup = lq::model_soup(quads);
+      lq::add_second_order_nodes(soup, t0);
+      stats.time.push_back({"second_order", clock.lap()});
+      lq::write_model_soup(cmd.text("-o"), std::move(soup));
+    } else {
+      lq::cli::write_output(cmd, quads);
+    }
     stats.time.push_back({"write", clock.lap()});
     stats.peak_rss_mb = lq::peak_rss_mb();
 

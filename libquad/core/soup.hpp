@@ -25,6 +25,11 @@ struct MeshSoup {
   // Input line elements (MSH curves): vertex pairs and their curve tags.
   std::vector<std::array<int, 2>> lines;
   std::vector<int> line_tag;
+  // Second-order elements (MSH writes them; empty for first order): per face
+  // corner i, the point in the middle of the face's edge (i, i+1),
+  // concatenated as face_vertices; per line, its middle point.
+  std::vector<int> edge_nodes;
+  std::vector<int> line_mid_nodes;
   // Sidecar record lines carried inside the mesh stream (OBJ "#lq " comments).
   std::vector<std::string> sidecar;
   // What the reader repaired or ignored, one human-readable line each.

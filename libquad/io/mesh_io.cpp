@@ -87,6 +87,8 @@ MeshSoup read_mesh(std::istream& in, Format format, const std::string& name) {
 
 void write_mesh(std::ostream& out, const MeshSoup& soup, Format format, bool binary) {
   io::check_soup_for_writing(soup);
+  if (!soup.edge_nodes.empty() && format != Format::MSH)
+    throw MeshingError("write_mesh: second-order elements are written to MSH only");
   switch (format) {
     case Format::STL: io::write_stl(out, soup, binary); break;
     case Format::Auto:

@@ -16,9 +16,10 @@ std::vector<std::string> read_lines(const std::string& path) {
   return lines;
 }
 
-// The soup to write: mesh, records, and the curves as line elements (MSH).
+}  // namespace
+
 template <class Mesh>
-MeshSoup soup_with_records(const ModelT<Mesh>& model) {
+MeshSoup model_soup(const ModelT<Mesh>& model) {
   ModelT<Mesh> compacted = model;
   compact(compacted);
   MeshSoup soup = model_to_soup(compacted);
@@ -32,6 +33,8 @@ MeshSoup soup_with_records(const ModelT<Mesh>& model) {
   }
   return soup;
 }
+
+namespace {
 
 template <class Mesh>
 ModelT<Mesh> build_named(const MeshSoup& soup, const BuildOptions& options, BuildReport& report,
@@ -111,7 +114,10 @@ ModelT<Mesh> read_model(const std::string& path, const ModelReadOptions& options
 
 template <class Mesh>
 void write_model(const std::string& path, const ModelT<Mesh>& model, const WriteOptions& options) {
-  MeshSoup soup = soup_with_records(model);
+  write_model_soup(path, model_soup(model), options);
+}
+
+void write_model_soup(const std::string& path, MeshSoup soup, const WriteOptions& options) {
   if (path == "-") {
     write_mesh(path, soup, options);  // records travel inside the OBJ stream
     return;
@@ -143,6 +149,8 @@ ModelT<Mesh> handoff(const ModelT<Mesh>& model) {
 
 template Model read_model(const std::string&, const ModelReadOptions&, BuildReport*);
 template QuadModel read_model(const std::string&, const ModelReadOptions&, BuildReport*);
+template MeshSoup model_soup(const Model&);
+template MeshSoup model_soup(const QuadModel&);
 template void write_model(const std::string&, const Model&, const WriteOptions&);
 template void write_model(const std::string&, const QuadModel&, const WriteOptions&);
 template Model handoff(const Model&);

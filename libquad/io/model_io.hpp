@@ -27,6 +27,15 @@ ModelT<Mesh> read_model(const std::string& path, const ModelReadOptions& options
 template <class Mesh>
 void write_model(const std::string& path, const ModelT<Mesh>& model, const WriteOptions& options = {});
 
+// The two halves of write_model, for a caller that adds to the soup (e.g.
+// second-order nodes): the model compacted into a soup, point i = model
+// vertex i, with its records in `sidecar` and its curves as line elements
+// (line_tag = curve id); and the writing of such a soup, its records beside
+// the mesh or, on a pipe, inline.
+template <class Mesh>
+MeshSoup model_soup(const ModelT<Mesh>& model);
+void write_model_soup(const std::string& path, MeshSoup soup, const WriteOptions& options = {});
+
 // What the next stage of a pipe would read: the model compacted and rebuilt
 // from its soup (vertex, face and halfedge order of a read), with the records
 // as the reader parses them, without the text (docs/algorithms/pipeline.md).

@@ -6,6 +6,7 @@
 #include <map>
 #include <numeric>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "io/parse.hpp"
 
@@ -13,6 +14,7 @@ namespace lq::io {
 namespace {
 
 constexpr int kLine = 1, kTriangle = 2, kQuad = 3;
+constexpr int kLine3 = 8, kTriangle6 = 9, kQuad9 = 10, kQuad8 = 16;  // second order
 
 // Nodes per element type (Gmsh's numbering), -1 for types we do not know;
 // binary files need it to step over elements.
@@ -31,7 +33,8 @@ struct Elements {
   std::vector<long long> face_entity;
   std::vector<long long> line_nodes;  // two per line
   std::vector<long long> line_entity;
-  std::size_t unsupported = 0;  // elements of other types (volumes, high order)
+  std::size_t unsupported = 0;  // elements of other types (volumes, third order and above)
+  std::vector<long long> middle_nodes;  // the non-corner nodes of second-order elements
 };
 
 struct Nodes {
@@ -46,13 +49,18 @@ void add_element(Cursor& in, Elements& out, long long type, long long entity, co
   if (expected >= 0 && static_cast<std::size_t>(expected) != n)
     in.fail("element of type " + std::to_string(type) + " with " + std::to_string(n) + " nodes (expected " +
             std::to_string(expected) + ")");
-  if (type == kTriangle || type == kQuad) {
-    out.face_nodes.insert(out.face_nodes.end(), nodes, nodes + n);
+  // Second-order elements (our --order 2 output among them) give their
+  // corners: the middle nodes are left unused.
+  const int corners = type == kTriangle || type == kTriangle6 ? 3 : type == kQuad || type == kQuad8 || type == kQuad9 ? 4 : 0;
+  if (corners) {
+    out.face_nodes.insert(out.face_nodes.end(), nodes, nodes + corners);
     out.face_offsets.push_back(out.face_nodes.size());
     out.face_entity.push_back(entity);
-  } else if (type == kLine) {
+    out.middle_nodes.insert(out.middle_nodes.end(), nodes + corners, nodes + n);
+  } else if (type == kLine || type == kLine3) {
     out.line_nodes.insert(out.line_nodes.end(), nodes, nodes + 2);
     out.line_entity.push_back(entity);
+    out.middle_nodes.insert(out.middle_nodes.end(), nodes + 2, nodes + n);
   } else if (type != 15) {  // points are of no use to us
     ++out.unsupported;
   }
@@ -262,6 +270,19 @@ MeshSoup read_msh(std::string_view data, const std::string& name) {
   }
   if (!has_nodes) in.fail_file("no $Nodes section");
 
+  // The middle nodes of second-order elements are no vertices of ours: they
+  // go, unless also a corner, so that our --order 2 output (corners first,
+  // middle nodes after them) reads back with its sidecar records.
+  if (!elements.middle_nodes.empty()) {
+    std::unordered_set<long long> middle(elements.middle_nodes.begin(), elements.middle_nodes.end());
+    for (const auto* corners : {&elements.face_nodes, &elements.line_nodes})
+      for (long long t : *corners) middle.erase(t);
+    Nodes kept;
+    for (std::size_t i = 0; i < nodes.tags.size(); ++i)
+      if (!middle.count(nodes.tags[i])) kept.tags.push_back(nodes.tags[i]), kept.points.push_back(nodes.points[i]);
+    nodes = std::move(kept);
+  }
+
   // Points in increasing tag order (the order of appearance in files Gmsh
   // writes), so that point indices, and the sidecar records that use them,
   // survive a round trip through our writer, which writes index + 1 as tag.
@@ -363,11 +384,18 @@ void write_msh(std::ostream& out, const MeshSoup& soup, bool binary) {
     for (int d = 0; d < 3; ++d) e.lo[d] = std::min(e.lo[d], soup.points[v][d]), e.hi[d] = std::max(e.hi[d], soup.points[v][d]);
     if (!placed[v]) placed[v] = 1, e.nodes.push_back(v);
   };
+  const bool second_order = !soup.edge_nodes.empty();
   for (auto& [key, e] : entities) {  // surfaces (dim 2) after curves: curves claim their nodes first
     for (auto faces : {&e.triangles, &e.quads})
       for (std::size_t f : *faces)
-        for (std::size_t i = 0; i < soup.face_size(f); ++i) place(e, soup.face(f)[i]);
-    for (std::size_t l : e.lines) place(e, soup.lines[l][0]), place(e, soup.lines[l][1]);
+        for (std::size_t i = 0; i < soup.face_size(f); ++i) {
+          place(e, soup.face(f)[i]);
+          if (second_order) place(e, soup.edge_nodes[soup.face_offsets[f] + i]);
+        }
+    for (std::size_t l : e.lines) {
+      place(e, soup.lines[l][0]), place(e, soup.lines[l][1]);
+      if (second_order) place(e, soup.line_mid_nodes[l]);
+    }
   }
   for (int v = 0; v < static_cast<int>(soup.points.size()); ++v)
     if (!placed[v]) place(entities.begin()->second, v);  // not empty: made above when there are points
@@ -460,17 +488,22 @@ void write_msh(std::ostream& out, const MeshSoup& soup, bool binary) {
       drain(out, text);
     }
   };
+  // Gmsh's node order: the corners, then the middle of edge (i, i+1) for each i.
   auto face_nodes = [&](std::size_t f) {
     for (std::size_t i = 0; i < soup.face_size(f); ++i) emit.put(std::uint64_t(soup.face(f)[i]) + 1);
+    if (second_order)
+      for (std::size_t i = 0; i < soup.face_size(f); ++i)
+        emit.put(std::uint64_t(soup.edge_nodes[soup.face_offsets[f] + i]) + 1);
   };
   auto line_nodes = [&](std::size_t l) {
     emit.put(std::uint64_t(soup.lines[l][0]) + 1);
     emit.put(std::uint64_t(soup.lines[l][1]) + 1);
+    if (second_order) emit.put(std::uint64_t(soup.line_mid_nodes[l]) + 1);
   };
   for (const auto& [key, e] : entities) {
-    block(e, kLine, e.lines, line_nodes);
-    block(e, kTriangle, e.triangles, face_nodes);
-    block(e, kQuad, e.quads, face_nodes);
+    block(e, second_order ? kLine3 : kLine, e.lines, line_nodes);
+    block(e, second_order ? kTriangle6 : kTriangle, e.triangles, face_nodes);
+    block(e, second_order ? kQuad8 : kQuad, e.quads, face_nodes);
   }
   close("Elements");
   drain(out, text, 0);

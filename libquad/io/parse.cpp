@@ -181,6 +181,12 @@ void check_soup_for_writing(const MeshSoup& soup) {
     throw MeshingError("write_mesh: vertex_label has the wrong size");
   if (!soup.line_tag.empty() && soup.line_tag.size() != soup.lines.size())
     throw MeshingError("write_mesh: line_tag has the wrong size");
+  if (!soup.edge_nodes.empty() &&
+      (soup.edge_nodes.size() != soup.face_vertices.size() || soup.line_mid_nodes.size() != soup.lines.size()))
+    throw MeshingError("write_mesh: second-order nodes missing for some elements");
+  for (const auto* nodes : {&soup.edge_nodes, &soup.line_mid_nodes})
+    for (int v : *nodes)
+      if (v < 0 || v >= n) throw MeshingError("write_mesh: second-order node " + std::to_string(v) + " out of range");
 }
 
 }  // namespace lq::io

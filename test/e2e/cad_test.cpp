@@ -88,3 +88,37 @@ TEST_CASE("MSH output: an oriented entity per surface, physical names, and Gmsh 
   CHECK(check.find("Warning") == std::string::npos);
   CHECK(check.find("Error") == std::string::npos);
 }
+
+TEST_CASE("quadmesh --order 2: 8-node quads on T0 that Gmsh reads clean, MSH only", "[e2e][msh]") {
+  const std::string dir = temp_dir();
+  const std::string bin = LQ_BIN_DIR;
+  const std::string out = dir + "/blocks2.msh";
+  REQUIRE(shell(bin + "/quadmesh " + kModels + "two_blocks.msh -q --order 2 -o " + out) == 0);
+  // Our tools read it back as the linear mesh.
+  const QuadModel quads = read_model<PolyMesh>(out);
+  CHECK(quads.mesh.n_faces() > 0);
+  // Element blocks "dim entity type count": only second-order types, 16 (quads) and 8 (lines).
+  const std::string text = slurp(out);
+  std::istringstream elements(text.substr(text.find("$Elements\n") + 10));
+  std::size_t blocks, total, min_tag, max_tag, quads_8 = 0;
+  elements >> blocks >> total >> min_tag >> max_tag;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    int dim, entity, type;
+    std::size_t count;
+    elements >> dim >> entity >> type >> count;
+    CHECK((type == 16 || type == 8));
+    if (type == 16) quads_8 += count;
+    std::string line;
+    std::getline(elements, line);
+    for (std::size_t e = 0; e < count; ++e) std::getline(elements, line);
+  }
+  CHECK(quads_8 == quads.mesh.n_faces());
+  CHECK(shell(bin + "/quadmesh " + kModels + "two_blocks.msh -q --order 2 -o " + dir + "/x.obj 2>/dev/null") == 2);
+  CHECK_FALSE(exists(dir + "/x.obj"));
+  if (shell("command -v gmsh > /dev/null") != 0) return;
+  CHECK(shell("gmsh " + out + " -check > " + dir + "/check.txt 2>&1") == 0);
+  const std::string check = slurp(dir + "/check.txt");
+  INFO(check);
+  CHECK(check.find("Warning") == std::string::npos);
+  CHECK(check.find("Error") == std::string::npos);
+}
