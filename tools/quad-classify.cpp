@@ -8,6 +8,7 @@ int main(int argc, char** argv) {
   return lq::cli::run("quad-classify", [&] {
     lq::cli::CommandLine cmd("quad-classify", "[IN] [-o OUT] [options]", lq::cli::common_flags());
     if (!cmd.parse(argc, argv)) return 0;
+    lq::cli::check_mesh_output(cmd);
     lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());
     const lq::ClassifyReport report = lq::classify_stage(model, lq::cli::classify_options(cmd));
     if (cmd.has("-v"))

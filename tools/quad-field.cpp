@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
     flags.push_back({"--crosses", "FILE.obj", "write the crosses as segments, singularities as points"});
     lq::cli::CommandLine cmd("quad-field", "[IN] [-o OUT] [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;
+    lq::cli::check_mesh_output(cmd);
     lq::Stopwatch clock;
 
     lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());

@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
     flags.push_back({"--seed", "S", "seed of the random labels (default 1)"});
     lq::cli::CommandLine cmd("quad-pair", "[IN] [-o OUT] [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;
+    lq::cli::check_mesh_output(cmd);
     lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());
     lq::cli::classify_input(cmd, model);
     const lq::SizeRequest size = lq::size_request(cmd);

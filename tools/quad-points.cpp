@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
     flags.push_back({"--cloud", "FILE.ply", "write the points as a PLY point cloud, labels as two colours"});
     lq::cli::CommandLine cmd("quad-points", "[IN] [-o OUT] [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;
+    lq::cli::check_mesh_output(cmd);
     lq::Stopwatch clock;
 
     lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
     flags.push_back({"--snap", "R", "a point this close to a vertex or edge (times the local edge length) lands on it (default 0.001)"});
     lq::cli::CommandLine cmd("quad-remesh", "[IN] [-o OUT] [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;
+    lq::cli::check_mesh_output(cmd);
     lq::Stopwatch clock;
 
     lq::Model model = lq::cli::read_input<lq::TriMesh>(cmd, cmd.input());

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
     for (const lq::cli::Flag& f : lq::cli::optimize_flags()) flags.push_back(f);
     lq::cli::CommandLine cmd("quad-smooth", "[IN] [-o OUT] [options]", flags);
     if (!cmd.parse(argc, argv)) return 0;
+    lq::cli::check_mesh_output(cmd);
     lq::QuadModel quads = lq::cli::read_input<lq::PolyMesh>(cmd, cmd.input());
     lq::Model reference;
     if (cmd.has("--ref")) {

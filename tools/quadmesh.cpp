@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
     if (cmd.positional().empty()) throw lq::cli::UsageError("no input file (see --help)");
     const int order = cmd.integer("--order", 1);
     if (order != 1 && order != 2) throw lq::cli::UsageError("--order: 1 or 2, not " + cmd.text("--order"));
-    if (order == 2 && lq::format_from_path(cmd.text("-o", "-")) != lq::Format::MSH)
+    if (lq::cli::check_mesh_output(cmd) != lq::Format::MSH && order == 2)
       throw lq::cli::UsageError("--order 2 writes second-order elements, which only MSH holds: -o OUT.msh");
 
     lq::PipelineOptions options;
@@ -54,8 +54,7 @@ int main(int argc, char** argv) {
       lq::Model t0 = input;  // the surface the middle nodes go onto, classified as the pipeline did
       lq::cli::classify_input(cmd, t0);
       lq::MeshSoup soup = lq::model_soup(quads);
-      lq::add_second_order_nodes(soup, t0);
-      stats.time.push_back({"second_order", clock.lap()});
+      lq::add_second_order_nodes(soup, t0);  // counted in the write's time
       lq::write_model_soup(cmd.text("-o"), std::move(soup));
     } else {
       lq::cli::write_output(cmd, quads);

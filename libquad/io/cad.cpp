@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -48,41 +49,24 @@ bool cad_input_available() { return true; }
 
 namespace {
 
-// Gmsh's library is one global state: initialised for one read, finalised
-// whatever happens. OpenCASCADE prints its own errors on standard output,
-// which may be the pipe our mesh goes to, so standard output goes to
-// /dev/null meanwhile; the error comes back as one InputError instead.
-class GmshSession {
- public:
-  GmshSession() {
-    std::fflush(stdout);
-    saved_stdout_ = ::dup(STDOUT_FILENO);
-    const int null = ::open("/dev/null", O_WRONLY);
-    if (null >= 0) {
-      ::dup2(null, STDOUT_FILENO);
-      ::close(null);
-    }
-    gmsh::initialize(0, nullptr, false);  // no user configuration files: runs do not depend on them
-    gmsh::option::setNumber("General.Terminal", 0);
-    // One thread: the runs are reproducible, and Gmsh 4.8's parallel surface
-    // meshing corrupts its heap on some models (Kurbelwelle.stp).
-    gmsh::option::setNumber("General.NumThreads", 1);
-    gmsh::option::setNumber("Mesh.MaxNumThreads2D", 1);
+// Gmsh's library is one global state, started in the child process that
+// reads one file (triangulate_apart) and never finalised: the child ends
+// with _exit once it has sent its result. OpenCASCADE prints its own errors
+// on standard output, which may be the pipe our mesh goes to, so the child's
+// standard output goes to /dev/null; the error comes back as one InputError.
+void start_gmsh() {
+  const int null = ::open("/dev/null", O_WRONLY);
+  if (null >= 0) {
+    ::dup2(null, STDOUT_FILENO);
+    ::close(null);
   }
-  ~GmshSession() {
-    gmsh::finalize();
-    std::fflush(stdout);
-    if (saved_stdout_ >= 0) {
-      ::dup2(saved_stdout_, STDOUT_FILENO);
-      ::close(saved_stdout_);
-    }
-  }
-  GmshSession(const GmshSession&) = delete;
-  GmshSession& operator=(const GmshSession&) = delete;
-
- private:
-  int saved_stdout_ = -1;
-};
+  gmsh::initialize(0, nullptr, false);  // no user configuration files: runs do not depend on them
+  gmsh::option::setNumber("General.Terminal", 0);
+  // One thread: the runs are reproducible, and Gmsh 4.8's parallel surface
+  // meshing corrupts its heap on some models (Kurbelwelle.stp).
+  gmsh::option::setNumber("General.NumThreads", 1);
+  gmsh::option::setNumber("Mesh.MaxNumThreads2D", 1);
+}
 
 // The nodes of every entity, as soup points: Gmsh node tag -> point index.
 std::unordered_map<std::size_t, int> read_nodes(MeshSoup& soup) {
@@ -101,6 +85,11 @@ std::unordered_map<std::size_t, int> read_nodes(MeshSoup& soup) {
   return index;
 }
 
+std::uint64_t edge_key(int a, int b) {
+  const auto [lo, hi] = std::minmax(a, b);
+  return (std::uint64_t(std::uint32_t(lo)) << 32) | std::uint32_t(hi);
+}
+
 // The elements of one type (2: triangle, 1: line) on the entities of a
 // dimension, by increasing entity tag, each with its entity tag.
 template <class Add>
@@ -117,6 +106,15 @@ void for_each_element(int dim, int type, int nodes_per_element, const Add& add) 
 
 MeshSoup triangulate(const std::string& path, const CadOptions& options) {
   gmsh::open(path);
+  // A .geo script may have meshed already, or set options that would make
+  // another T0 than the one asked for: its mesh goes, and the options that
+  // shape T0 are ours (its own point sizes still refine it).
+  gmsh::model::mesh::clear();
+  gmsh::option::setNumber("Mesh.MeshSizeFactor", 1);
+  gmsh::option::setNumber("Mesh.MeshSizeMin", 0);
+  gmsh::option::setNumber("Mesh.ElementOrder", 1);
+  gmsh::option::setNumber("Mesh.RecombineAll", 0);
+  gmsh::option::setNumber("Mesh.SubdivisionAlgorithm", 0);
   double x0, y0, z0, x1, y1, z1;
   gmsh::model::getBoundingBox(-1, -1, x0, y0, z0, x1, y1, z1);
   const double diagonal = std::sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0) + (z1 - z0) * (z1 - z0));
@@ -135,13 +133,33 @@ MeshSoup triangulate(const std::string& path, const CadOptions& options) {
   // Surfaces numbered 0..n-1 by increasing tag and named by it, as the MSH
   // reader does with an MSH file of the same mesh.
   std::unordered_map<int, int> surface_of_tag;
-  for_each_element(2, 2, 3, [&](int tag, const std::size_t* nodes) {
+  const auto surface = [&](int tag) {
     const auto [it, added] = surface_of_tag.emplace(tag, static_cast<int>(soup.surface_names.size()));
     if (added) soup.surface_names.push_back(std::to_string(tag));
-    soup.add_face({point(nodes[0]), point(nodes[1]), point(nodes[2])}, it->second);
+    return it->second;
+  };
+  for_each_element(2, 2, 3, [&](int tag, const std::size_t* nodes) {
+    soup.add_face({point(nodes[0]), point(nodes[1]), point(nodes[2])}, surface(tag));
   });
+  // Surfaces a script recombines (its Recombine constraints survive the
+  // options above) come as quads: T0 takes each as two triangles.
+  for_each_element(2, 3, 4, [&](int tag, const std::size_t* nodes) {
+    const int id = surface(tag);
+    soup.add_face({point(nodes[0]), point(nodes[1]), point(nodes[2])}, id);
+    soup.add_face({point(nodes[0]), point(nodes[2]), point(nodes[3])}, id);
+  });
+  // CAD edges become curves, but for seams (the edge where a periodic face,
+  // a cylinder's, meets itself): no feature, only the face's parametrisation.
+  std::unordered_map<std::uint64_t, std::vector<int>> edge_surfaces;
+  for (std::size_t f = 0; f < soup.num_faces(); ++f)
+    for (int i = 0; i < 3; ++i)
+      edge_surfaces[edge_key(soup.face(f)[i], soup.face(f)[(i + 1) % 3])].push_back(soup.face_surface[f]);
   for_each_element(1, 1, 2, [&](int tag, const std::size_t* nodes) {
-    soup.lines.push_back({point(nodes[0]), point(nodes[1])});
+    const int a = point(nodes[0]), b = point(nodes[1]);
+    const auto it = edge_surfaces.find(edge_key(a, b));
+    const bool seam = it != edge_surfaces.end() && it->second.size() == 2 && it->second[0] == it->second[1];
+    if (seam) return;
+    soup.lines.push_back({a, b});
     soup.line_tag.push_back(tag);
   });
   if (soup.num_faces() == 0) throw InputError(path + ": Gmsh made no surface triangles of it (a model without faces?)");
@@ -239,7 +257,7 @@ void write_all(int fd, const std::string& bytes) {
 // byte ('+' soup, '-' error text) and the payload.
 MeshSoup triangulate_apart(const std::string& path, const CadOptions& options) {
   int fds[2];
-  if (::pipe(fds) != 0) throw InputError(path + ": cannot start Gmsh: " + std::strerror(errno));
+  if (::pipe2(fds, O_CLOEXEC) != 0) throw InputError(path + ": cannot start Gmsh: " + std::strerror(errno));
   std::fflush(stdout);
   std::fflush(stderr);
   const pid_t child = ::fork();
@@ -249,19 +267,20 @@ MeshSoup triangulate_apart(const std::string& path, const CadOptions& options) {
   }
   if (child == 0) {
     ::close(fds[0]);
+    if (options.timeout_seconds > 0) ::alarm(static_cast<unsigned>(options.timeout_seconds));  // a hang ends here
     std::string message;
     try {
-      GmshSession session;
-      try {
-        message = '+' + encode(triangulate(path, options));
-      } catch (const std::string& gmsh_error) {  // Gmsh's library throws its last error as a string
-        message = "-Gmsh: " + gmsh_error;
-      }
+      start_gmsh();
+      message = '+' + encode(triangulate(path, options));
+    } catch (const std::string& gmsh_error) {  // Gmsh's library throws its last error as a string
+      message = "-Gmsh: " + gmsh_error;
     } catch (const std::exception& e) {
       message = std::string("-") + e.what();
+    } catch (...) {
+      message = "-Gmsh failed on it";
     }
     write_all(fds[1], message);
-    ::_exit(0);  // no destructors or atexit handlers of the parent's state
+    ::_exit(0);  // no finalize, no destructors or atexit handlers of the parent's state
   }
   ::close(fds[1]);
   std::string reply;
@@ -276,6 +295,8 @@ MeshSoup triangulate_apart(const std::string& path, const CadOptions& options) {
   int status = 0;
   while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
   }
+  if (WIFSIGNALED(status) && WTERMSIG(status) == SIGALRM)
+    throw InputError(path + ": Gmsh did not triangulate it within " + std::to_string(options.timeout_seconds) + " s");
   if (WIFSIGNALED(status))
     throw InputError(path + ": Gmsh crashed while triangulating it (signal " + std::to_string(WTERMSIG(status)) + ")");
   if (reply.empty()) throw InputError(path + ": Gmsh ended without a result");

@@ -19,6 +19,9 @@ struct CadOptions {
   // curvature sizing is not used: in Gmsh 4.8 it corrupts memory on some
   // models, Kurbelwelle.stp among them.)
   double triangle_fraction = 0.75;
+  // Gmsh runs in a child process, stopped after this long (0: never), so
+  // that a CAD file Gmsh hangs on cannot hang the run.
+  int timeout_seconds = 600;
 };
 
 // Whether the path names a CAD file: .step .stp .iges .igs .brep .geo (any case).
@@ -29,6 +32,9 @@ bool cad_input_available();
 
 // Triangulates the CAD model at path. Throws InputError for a file Gmsh
 // cannot read or mesh, and when the build has no Gmsh (saying how to get it).
+// A .geo file is a script Gmsh runs (it can run commands): read only those
+// you trust. Gmsh runs in a forked child, so call this before starting
+// threads of your own.
 MeshSoup read_cad(const std::string& path, const CadOptions& options = {});
 
 }  // namespace lq

@@ -96,7 +96,7 @@ void write_mesh(std::ostream& out, const MeshSoup& soup, Format format, bool bin
     case Format::OFF: io::write_off(out, soup); break;
     case Format::PLY: io::write_ply(out, soup, binary); break;
     case Format::MSH: io::write_msh(out, soup, binary); break;
-    case Format::CAD: throw InputError("CAD files are read only: write .msh, .obj, .off, .ply or .stl");
+    case Format::CAD: throw MeshingError("write_mesh: CAD files are read only: write .msh, .obj, .off, .ply or .stl");
   }
 }
 

@@ -201,6 +201,18 @@ void ProgressLine::operator()(const char* stage, double done) {
             << (terminal_ ? "" : "\n") << std::flush;
 }
 
+Format check_mesh_output(const CommandLine& cmd) {
+  const std::string path = cmd.text("-o", "-");
+  Format format;
+  try {
+    format = format_from_path(path);
+  } catch (const InputError& e) {
+    throw UsageError(std::string("-o ") + e.what());
+  }
+  if (format == Format::CAD) throw UsageError("-o " + path + ": CAD files are read only: write .msh, .obj, .off, .ply or .stl");
+  return format;
+}
+
 template <class Mesh>
 void write_output(const CommandLine& cmd, const ModelT<Mesh>& model) {
   write_model(cmd.text("-o", "-"), model);

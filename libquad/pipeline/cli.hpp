@@ -12,6 +12,7 @@
 #include "classify/classify.hpp"
 #include "core/model.hpp"
 #include "core/stopwatch.hpp"
+#include "io/mesh_io.hpp"
 #include "optimize/regularize.hpp"
 #include "optimize/smooth.hpp"
 #include "points/points.hpp"
@@ -114,6 +115,10 @@ class ProgressLine {
   bool enabled_ = false, terminal_ = false, shown_ = false;
   Stopwatch clock_;
 };
+
+// Throws UsageError when -o names no mesh format we write (an unknown
+// extension, or a CAD file): checked as the tool starts, not after its work.
+Format check_mesh_output(const CommandLine& cmd);
 
 // Writes the tool's output model to -o (default "-": OBJ on stdout).
 template <class Mesh>

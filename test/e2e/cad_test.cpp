@@ -115,6 +115,10 @@ TEST_CASE("quadmesh --order 2: 8-node quads on T0 that Gmsh reads clean, MSH onl
   CHECK(quads_8 == quads.mesh.n_faces());
   CHECK(shell(bin + "/quadmesh " + kModels + "two_blocks.msh -q --order 2 -o " + dir + "/x.obj 2>/dev/null") == 2);
   CHECK_FALSE(exists(dir + "/x.obj"));
+  // A CAD file is no output: refused before any work, nothing written.
+  CHECK(shell(bin + "/quadmesh " + kModels + "two_blocks.msh -q -o " + dir + "/x.step 2>/dev/null") == 2);
+  CHECK_FALSE(exists(dir + "/x.step"));
+  CHECK_FALSE(exists(dir + "/x.lq"));
   if (shell("command -v gmsh > /dev/null") != 0) return;
   CHECK(shell("gmsh " + out + " -check > " + dir + "/check.txt 2>&1") == 0);
   const std::string check = slurp(dir + "/check.txt");

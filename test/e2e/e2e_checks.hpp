@@ -84,7 +84,9 @@ inline int shell(const std::string& command) {
 
 inline std::string temp_dir() {
   char pattern[] = "/tmp/lq-e2e-XXXXXX";
-  return mkdtemp(pattern);
+  const char* dir = mkdtemp(pattern);
+  REQUIRE(dir != nullptr);
+  return dir;
 }
 
 inline std::string slurp(const std::string& path) {

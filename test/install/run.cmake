@@ -30,6 +30,14 @@ set(prefix ${WORK_DIR}/prefix)
 set(consumer_build ${WORK_DIR}/consumer)
 file(REMOVE_RECURSE ${WORK_DIR})
 step("install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
+# Every tool of the build is installed (quad-report when node was there to build it).
+file(GLOB built_tools ${BUILD_DIR}/bin/quad*)
+foreach(tool ${built_tools})
+  get_filename_component(name ${tool} NAME)
+  if(NOT EXISTS ${prefix}/bin/${name})
+    message(FATAL_ERROR "cmake --install did not install the tool ${name}")
+  endif()
+endforeach()
 # As a user would point at it; the prefix path is searched before the system's.
 step("configure the consumer" ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_LIST_DIR}/consumer -B ${consumer_build}
      -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=Release

@@ -33,6 +33,15 @@ std::map<std::pair<int, int>, int> faces_per_edge(const MeshSoup& soup) {
   return count;
 }
 
+// Sized for quads of size h: no edge above 0.75 h (with Gmsh's tolerance).
+void check_sized(const MeshSoup& soup, double h) {
+  double longest = 0;
+  for (std::size_t f = 0; f < soup.num_faces(); ++f)
+    for (int i = 0; i < 3; ++i)
+      longest = std::max(longest, (soup.points[soup.face(f)[i]] - soup.points[soup.face(f)[(i + 1) % 3]]).norm());
+  CHECK(longest < 1.5 * 0.75 * h);
+}
+
 }  // namespace
 
 TEST_CASE("CAD files are told by their extension", "[io][cad]") {
@@ -41,7 +50,8 @@ TEST_CASE("CAD files are told by their extension", "[io][cad]") {
     CHECK(format_from_path(path) == Format::CAD);
   }
   for (const char* path : {"a.stl", "b.msh", "step", "dir.step/file", "x.geom"}) CHECK_FALSE(is_cad_path(path));
-  CHECK_THROWS_AS(write_mesh(temp_path("out.step"), MeshSoup{}), InputError);
+  CHECK_THROWS(write_mesh(temp_path("out.step"), MeshSoup{}));
+  CHECK_FALSE(std::filesystem::exists(temp_path("out.step")));
 }
 
 TEST_CASE("without Gmsh's library a CAD file is refused with the way to enable it", "[io][cad]") {
@@ -54,17 +64,14 @@ TEST_CASE("without Gmsh's library a CAD file is refused with the way to enable i
 TEST_CASE("a box minus a cylinder: a surface per CAD face, a curve per CAD edge", "[io][cad]") {
   if (!cad_input_available()) return;
   const MeshSoup soup = read_mesh(kModels + "box_minus_cylinder.geo");
-  // 6 box faces (two with the hole) and the cylinder's; 12 box edges, 2
-  // circles and the cylinder's seam.
+  // 6 box faces (two with the hole) and the cylinder's; 12 box edges and 2
+  // circles: the cylinder's seam, the 15th CAD edge, is no curve.
   CHECK(soup.surface_names.size() == 7);
   CHECK(distinct(soup.face_surface).size() == 7);
-  CHECK(distinct(soup.line_tag).size() == 15);
+  CHECK(distinct(soup.line_tag).size() == 14);
   // Closed and manifold: every edge has two faces.
   for (const auto& [edge, faces] : faces_per_edge(soup)) REQUIRE(faces == 2);
-  // Sized for the default quads, 1% of the diagonal (3): no edge above 0.75 of it (Gmsh's tolerance aside).
-  for (std::size_t f = 0; f < soup.num_faces(); ++f)
-    for (int i = 0; i < 3; ++i)
-      CHECK((soup.points[soup.face(f)[i]] - soup.points[soup.face(f)[(i + 1) % 3]]).norm() < 1.5 * 0.75 * 0.03);
+  check_sized(soup, 0.01 * 3);
   BuildReport report;
   const Model model = build_model<TriMesh>(soup, {}, &report);
   CHECK(report.nonmanifold_edges == 0);
@@ -98,4 +105,17 @@ TEST_CASE("CAD files Gmsh cannot read give an InputError that names them", "[io]
   CHECK_THROWS_WITH(read_mesh(write_file("garbage.step", "solid nonsense\n")),
                     Catch::Contains("garbage.step") && Catch::Contains("Gmsh"));
   CHECK_THROWS_WITH(read_mesh(write_file("empty.geo", "// nothing\n")), Catch::Contains("empty.geo"));
+}
+
+TEST_CASE("a .geo script that meshes, recombines or scales its own mesh still gives the T0 asked for", "[io][cad]") {
+  if (!cad_input_available()) return;
+  const std::string box = "SetFactory(\"OpenCASCADE\");\nBox(1) = {0, 0, 0, 1, 1, 1};\n";
+  for (const char* tail : {"Mesh 2;\n", "Recombine Surface{1, 2};\n", "Mesh.MeshSizeFactor = 5;\n",
+                           "Mesh.ElementOrder = 2;\n"}) {
+    INFO(tail);
+    const MeshSoup soup = read_mesh(write_file("scripted.geo", box + tail));
+    CHECK(distinct(soup.face_surface).size() == 6);
+    for (const auto& [edge, faces] : faces_per_edge(soup)) REQUIRE(faces == 2);  // closed: no face lost
+    check_sized(soup, std::sqrt(2.0) * 0.01 * std::sqrt(3.0));  // a recombined quad's diagonal is an edge of T0
+  }
 }

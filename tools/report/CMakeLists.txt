@@ -43,6 +43,7 @@ add_custom_command(
 
 add_executable(quad-report quad-report.cpp ${embedded})
 target_link_libraries(quad-report PRIVATE lq_pipeline)
+install(TARGETS quad-report RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(LQ_BUILD_TESTS)
   enable_testing()  # the top level enables it after this folder
