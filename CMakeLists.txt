@@ -22,7 +22,7 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 find_package(CHOLMOD REQUIRED)
 # Gmsh's library (Debian's libgmsh-dev) reads CAD files (io/cad.hpp); without
 # it, CAD input is refused with a message that says how to enable it.
-find_path(GMSH_INCLUDE_DIR gmsh.h)
+find_path(GMSH_INCLUDE_DIR gmshc.h)
 find_library(GMSH_LIBRARY gmsh)
 if(GMSH_INCLUDE_DIR AND GMSH_LIBRARY)
   set(gmsh_found ON)
@@ -83,9 +83,15 @@ endfunction()
 lq_module(core)
 lq_module(io lq_core)
 if(LQ_WITH_GMSH)
+  # Loaded with dlopen when a CAD file is read (io/cad.cpp), not linked: the
+  # tools do not load Gmsh and its dependencies otherwise. The library found
+  # here first, else its soname (libgmsh.so.4.8 from libgmsh.so.4.8.4).
+  get_filename_component(gmsh_file ${GMSH_LIBRARY} REALPATH)
+  get_filename_component(gmsh_name ${gmsh_file} NAME)
+  string(REGEX REPLACE "\\.[0-9]+$" "" gmsh_soname ${gmsh_name})
   target_include_directories(lq_io SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
-  target_link_libraries(lq_io PUBLIC ${GMSH_LIBRARY})
-  target_compile_definitions(lq_io PRIVATE LQ_WITH_GMSH)
+  target_link_libraries(lq_io PUBLIC ${CMAKE_DL_LIBS})
+  target_compile_definitions(lq_io PRIVATE LQ_WITH_GMSH LQ_GMSH_LIBRARY="${gmsh_file}" LQ_GMSH_SONAME="${gmsh_soname}")
 endif()
 lq_module(classify lq_core)
 lq_module(quality lq_core)

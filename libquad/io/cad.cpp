@@ -1,25 +1,29 @@
 #include "io/cad.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
-#include <cstring>
-#include <stdexcept>
 #include <cstdio>
+#include <cstring>
 #include <fcntl.h>
+#include <stdexcept>
+#include <string>
 #include <string_view>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <unordered_map>
+#include <vector>
 
 #include "core/error.hpp"
 #include "io/parse.hpp"
 
 #ifdef LQ_WITH_GMSH
-#include <gmsh.h>
+#include <dlfcn.h>
+#include <gmshc.h>
 #endif
 
 namespace lq {
@@ -49,34 +53,126 @@ bool cad_input_available() { return true; }
 
 namespace {
 
-// Gmsh's library is one global state, started in the child process that
-// reads one file (triangulate_apart) and never finalised: the child ends
-// with _exit once it has sent its result. OpenCASCADE prints its own errors
-// on standard output, which may be the pipe our mesh goes to, so the child's
-// standard output goes to /dev/null; the error comes back as one InputError.
-void start_gmsh() {
-  const int null = ::open("/dev/null", O_WRONLY);
-  if (null >= 0) {
-    ::dup2(null, STDOUT_FILENO);
-    ::close(null);
+// Gmsh's C API, loaded with dlopen in the child process that reads one file
+// (triangulate_apart): the tools never map Gmsh's library and its hundred
+// dependencies (OpenCASCADE, FLTK, X11) unless they read CAD, which keeps
+// their start and memory as without it. Its errors are thrown as the last
+// error's text (a std::string), as Gmsh's own C++ API does.
+class Gmsh {
+ public:
+  Gmsh() {
+    for (const char* name : {LQ_GMSH_LIBRARY, LQ_GMSH_SONAME})
+      if ((library_ = ::dlopen(name, RTLD_NOW | RTLD_LOCAL))) break;
+    if (!library_) throw std::string("cannot load Gmsh's library " LQ_GMSH_SONAME ": ") + ::dlerror();
+    load(initialize_, "gmshInitialize");
+    load(set_number_, "gmshOptionSetNumber");
+    load(open_, "gmshOpen");
+    load(bounding_box_, "gmshModelGetBoundingBox");
+    load(clear_, "gmshModelMeshClear");
+    load(generate_, "gmshModelMeshGenerate");
+    load(get_nodes_, "gmshModelMeshGetNodes");
+    load(get_entities_, "gmshModelGetEntities");
+    load(get_elements_, "gmshModelMeshGetElementsByType");
+    load(free_, "gmshFree");
+    load(last_error_, "gmshLoggerGetLastError");
+    int ierr = 0;
+    initialize_(0, nullptr, 0, &ierr);  // no user configuration files: runs do not depend on them
+    check(ierr);
+    set("General.Terminal", 0);
+    // One thread: the runs are reproducible, and Gmsh 4.8's parallel surface
+    // meshing corrupts its heap on some models (Kurbelwelle.stp).
+    set("General.NumThreads", 1);
+    set("Mesh.MaxNumThreads2D", 1);
   }
-  gmsh::initialize(0, nullptr, false);  // no user configuration files: runs do not depend on them
-  gmsh::option::setNumber("General.Terminal", 0);
-  // One thread: the runs are reproducible, and Gmsh 4.8's parallel surface
-  // meshing corrupts its heap on some models (Kurbelwelle.stp).
-  gmsh::option::setNumber("General.NumThreads", 1);
-  gmsh::option::setNumber("Mesh.MaxNumThreads2D", 1);
-}
+  Gmsh(const Gmsh&) = delete;
+  Gmsh& operator=(const Gmsh&) = delete;
+  // No destructor: the child ends with _exit, and Gmsh is never finalised.
+
+  void set(const char* option, double value) { call(set_number_, option, value); }
+  void open(const std::string& path) { call(open_, path.c_str()); }
+  std::array<double, 6> bounding_box() {
+    std::array<double, 6> box{};
+    call(bounding_box_, -1, -1, &box[0], &box[1], &box[2], &box[3], &box[4], &box[5]);
+    return box;
+  }
+  void clear_mesh() { call(clear_, nullptr, std::size_t{0}); }
+  void generate(int dim) { call(generate_, dim); }
+  // All nodes: tags and coordinates (3 per node).
+  void nodes(std::vector<std::size_t>& tags, std::vector<double>& coords) {
+    std::size_t *t = nullptr, nt = 0, np = 0;
+    double *c = nullptr, *parametric = nullptr;
+    std::size_t nc = 0;
+    call(get_nodes_, &t, &nt, &c, &nc, &parametric, &np, -1, -1, 0, 0);
+    tags.assign(t, t + nt);
+    coords.assign(c, c + nc);
+    for (void* block : {static_cast<void*>(t), static_cast<void*>(c), static_cast<void*>(parametric)}) free_(block);
+  }
+  // The entity tags of a dimension, increasing.
+  std::vector<int> entities(int dim) {
+    int* pairs = nullptr;
+    std::size_t n = 0;
+    call(get_entities_, &pairs, &n, dim);
+    std::vector<int> tags;
+    for (std::size_t i = 1; i < n; i += 2) tags.push_back(pairs[i]);
+    free_(pairs);
+    std::sort(tags.begin(), tags.end());
+    return tags;
+  }
+  // The node tags of an entity's elements of one type, concatenated.
+  std::vector<std::size_t> element_nodes(int type, int entity) {
+    std::size_t *elements = nullptr, *nodes = nullptr, ne = 0, nn = 0;
+    call(get_elements_, type, &elements, &ne, &nodes, &nn, entity, std::size_t{0}, std::size_t{1});
+    std::vector<std::size_t> result(nodes, nodes + nn);
+    free_(elements);
+    free_(nodes);
+    return result;
+  }
+
+ private:
+  template <class F>
+  void load(F*& f, const char* name) {
+    f = reinterpret_cast<F*>(::dlsym(library_, name));
+    if (!f) throw std::string("Gmsh's library lacks ") + name;
+  }
+  template <class F, class... Args>
+  void call(F* f, Args... args) {
+    int ierr = 0;
+    f(args..., &ierr);
+    check(ierr);
+  }
+  void check(int ierr) {
+    if (ierr == 0) return;
+    char* text = nullptr;
+    int ignored = 0;
+    last_error_(&text, &ignored);
+    std::string error = text ? text : "error " + std::to_string(ierr);
+    free_(text);
+    throw error;
+  }
+
+  void* library_ = nullptr;
+  decltype(&::gmshInitialize) initialize_ = nullptr;
+  decltype(&::gmshOptionSetNumber) set_number_ = nullptr;
+  decltype(&::gmshOpen) open_ = nullptr;
+  decltype(&::gmshModelGetBoundingBox) bounding_box_ = nullptr;
+  decltype(&::gmshModelMeshClear) clear_ = nullptr;
+  decltype(&::gmshModelMeshGenerate) generate_ = nullptr;
+  decltype(&::gmshModelMeshGetNodes) get_nodes_ = nullptr;
+  decltype(&::gmshModelGetEntities) get_entities_ = nullptr;
+  decltype(&::gmshModelMeshGetElementsByType) get_elements_ = nullptr;
+  decltype(&::gmshFree) free_ = nullptr;
+  decltype(&::gmshLoggerGetLastError) last_error_ = nullptr;
+};
 
 // The nodes of every entity, as soup points: Gmsh node tag -> point index.
-std::unordered_map<std::size_t, int> read_nodes(MeshSoup& soup) {
+std::unordered_map<std::size_t, int> read_nodes(Gmsh& gmsh, MeshSoup& soup) {
   std::vector<std::size_t> tags;
-  std::vector<double> coords, parametric;
-  gmsh::model::mesh::getNodes(tags, coords, parametric, -1, -1, false, false);
+  std::vector<double> coords;
+  gmsh.nodes(tags, coords);
   std::unordered_map<std::size_t, int> index;
   index.reserve(tags.size());
   soup.points.reserve(tags.size());
-  for (std::size_t i = 0; i < tags.size(); ++i) {
+  for (std::size_t i = 0; i < tags.size() && 3 * i + 2 < coords.size(); ++i) {
     const Vec3 p(coords[3 * i], coords[3 * i + 1], coords[3 * i + 2]);
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) continue;
     index.emplace(tags[i], static_cast<int>(soup.points.size()));
@@ -90,41 +186,36 @@ std::uint64_t edge_key(int a, int b) {
   return (std::uint64_t(std::uint32_t(lo)) << 32) | std::uint32_t(hi);
 }
 
-// The elements of one type (2: triangle, 1: line) on the entities of a
-// dimension, by increasing entity tag, each with its entity tag.
+// The elements of one type (2: triangle, 3: quad, 1: line) on the entities
+// of a dimension, by increasing entity tag, each with its entity tag.
 template <class Add>
-void for_each_element(int dim, int type, int nodes_per_element, const Add& add) {
-  gmsh::vectorpair entities;
-  gmsh::model::getEntities(entities, dim);
-  std::sort(entities.begin(), entities.end());
-  for (const auto& [entity_dim, tag] : entities) {
-    std::vector<std::size_t> elements, nodes;
-    gmsh::model::mesh::getElementsByType(type, elements, nodes, tag);
-    for (std::size_t e = 0; e < elements.size(); ++e) add(tag, &nodes[nodes_per_element * e]);
+void for_each_element(Gmsh& gmsh, int dim, int type, std::size_t nodes_per_element, const Add& add) {
+  for (int tag : gmsh.entities(dim)) {
+    const std::vector<std::size_t> nodes = gmsh.element_nodes(type, tag);
+    for (std::size_t e = 0; e + nodes_per_element <= nodes.size(); e += nodes_per_element) add(tag, &nodes[e]);
   }
 }
 
-MeshSoup triangulate(const std::string& path, const CadOptions& options) {
-  gmsh::open(path);
+MeshSoup triangulate(Gmsh& gmsh, const std::string& path, const CadOptions& options) {
+  gmsh.open(path);
   // A .geo script may have meshed already, or set options that would make
   // another T0 than the one asked for: its mesh goes, and the options that
   // shape T0 are ours (its own point sizes still refine it).
-  gmsh::model::mesh::clear();
-  gmsh::option::setNumber("Mesh.MeshSizeFactor", 1);
-  gmsh::option::setNumber("Mesh.MeshSizeMin", 0);
-  gmsh::option::setNumber("Mesh.ElementOrder", 1);
-  gmsh::option::setNumber("Mesh.RecombineAll", 0);
-  gmsh::option::setNumber("Mesh.SubdivisionAlgorithm", 0);
-  double x0, y0, z0, x1, y1, z1;
-  gmsh::model::getBoundingBox(-1, -1, x0, y0, z0, x1, y1, z1);
+  gmsh.clear_mesh();
+  gmsh.set("Mesh.MeshSizeFactor", 1);
+  gmsh.set("Mesh.MeshSizeMin", 0);
+  gmsh.set("Mesh.ElementOrder", 1);
+  gmsh.set("Mesh.RecombineAll", 0);
+  gmsh.set("Mesh.SubdivisionAlgorithm", 0);
+  const auto [x0, y0, z0, x1, y1, z1] = gmsh.bounding_box();
   const double diagonal = std::sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0) + (z1 - z0) * (z1 - z0));
   if (!(diagonal > 0) || !std::isfinite(diagonal)) throw InputError(path + ": the CAD model is empty");
   const double h = options.size > 0 ? options.size : options.size_rel * diagonal;
-  gmsh::option::setNumber("Mesh.MeshSizeMax", options.triangle_fraction * h);
-  gmsh::model::mesh::generate(2);
+  gmsh.set("Mesh.MeshSizeMax", options.triangle_fraction * h);
+  gmsh.generate(2);
 
   MeshSoup soup;
-  const std::unordered_map<std::size_t, int> index = read_nodes(soup);
+  const std::unordered_map<std::size_t, int> index = read_nodes(gmsh, soup);
   const auto point = [&](std::size_t tag) {
     const auto it = index.find(tag);
     if (it == index.end()) throw InputError(path + ": Gmsh's mesh refers to a node it does not have");
@@ -138,12 +229,12 @@ MeshSoup triangulate(const std::string& path, const CadOptions& options) {
     if (added) soup.surface_names.push_back(std::to_string(tag));
     return it->second;
   };
-  for_each_element(2, 2, 3, [&](int tag, const std::size_t* nodes) {
+  for_each_element(gmsh, 2, 2, 3, [&](int tag, const std::size_t* nodes) {
     soup.add_face({point(nodes[0]), point(nodes[1]), point(nodes[2])}, surface(tag));
   });
   // Surfaces a script recombines (its Recombine constraints survive the
   // options above) come as quads: T0 takes each as two triangles.
-  for_each_element(2, 3, 4, [&](int tag, const std::size_t* nodes) {
+  for_each_element(gmsh, 2, 3, 4, [&](int tag, const std::size_t* nodes) {
     const int id = surface(tag);
     soup.add_face({point(nodes[0]), point(nodes[1]), point(nodes[2])}, id);
     soup.add_face({point(nodes[0]), point(nodes[2]), point(nodes[3])}, id);
@@ -154,7 +245,7 @@ MeshSoup triangulate(const std::string& path, const CadOptions& options) {
   for (std::size_t f = 0; f < soup.num_faces(); ++f)
     for (int i = 0; i < 3; ++i)
       edge_surfaces[edge_key(soup.face(f)[i], soup.face(f)[(i + 1) % 3])].push_back(soup.face_surface[f]);
-  for_each_element(1, 1, 2, [&](int tag, const std::size_t* nodes) {
+  for_each_element(gmsh, 1, 1, 2, [&](int tag, const std::size_t* nodes) {
     const int a = point(nodes[0]), b = point(nodes[1]);
     const auto it = edge_surfaces.find(edge_key(a, b));
     const bool seam = it != edge_surfaces.end() && it->second.size() == 2 && it->second[0] == it->second[1];
@@ -270,8 +361,12 @@ MeshSoup triangulate_apart(const std::string& path, const CadOptions& options) {
     if (options.timeout_seconds > 0) ::alarm(static_cast<unsigned>(options.timeout_seconds));  // a hang ends here
     std::string message;
     try {
-      start_gmsh();
-      message = '+' + encode(triangulate(path, options));
+      // OpenCASCADE prints its errors on standard output, which may be the
+      // pipe our mesh goes to: away with it; the error comes back in `message`.
+      const int null = ::open("/dev/null", O_WRONLY);
+      if (null >= 0) ::dup2(null, STDOUT_FILENO), ::close(null);
+      Gmsh gmsh;
+      message = '+' + encode(triangulate(gmsh, path, options));
     } catch (const std::string& gmsh_error) {  // Gmsh's library throws its last error as a string
       message = "-Gmsh: " + gmsh_error;
     } catch (const std::exception& e) {
