@@ -119,3 +119,11 @@ TEST_CASE("a .geo script that meshes, recombines or scales its own mesh still gi
     check_sized(soup, std::sqrt(2.0) * 0.01 * std::sqrt(3.0));  // a recombined quad's diagonal is an edge of T0
   }
 }
+
+TEST_CASE("a CAD file Gmsh hangs on is stopped after the timeout", "[io][cad]") {
+  if (!cad_input_available()) return;
+  CadOptions options;
+  options.timeout_seconds = 1;
+  const std::string script = write_file("endless.geo", "For i In {1:100000000000}\nEndFor\n");
+  CHECK_THROWS_WITH(read_cad(script, options), Catch::Contains("endless.geo") && Catch::Contains("within 1 s"));
+}
