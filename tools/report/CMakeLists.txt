@@ -53,6 +53,13 @@ if(LQ_BUILD_TESTS)
   set_tests_properties(report:bad_input PROPERTIES LABELS unit)
   # The page in headless Chromium: a bundled model always, a dev model when
   # ../shared/models/dev is there (skipped, exit 77, when it is not).
+  # playwright-core, which drives Chromium, needs Node.js 20 (Debian 12's is 18).
+  execute_process(COMMAND ${LQ_NODE} --version OUTPUT_VARIABLE node_version OUTPUT_STRIP_TRAILING_WHITESPACE)
+  string(REGEX REPLACE "^v([0-9]+).*" "\\1" node_major "${node_version}")
+  if(node_major LESS 20)
+    message(WARNING "Node.js ${node_version}: the report's Chromium tests need Node.js 20 or newer and are not run")
+    return()
+  endif()
   foreach(model bundled:${PROJECT_SOURCE_DIR}/models/bracket.msh
                 dev:${PROJECT_SOURCE_DIR}/../shared/models/dev/cad_gmsh_part.msh)
     string(REGEX REPLACE ":.*" "" kind ${model})
