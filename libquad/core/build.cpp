@@ -27,11 +27,6 @@ struct DisjointSets {
   void unite(int a, int b) { parent[find(a)] = find(b); }
 };
 
-std::uint64_t edge_key(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
-
 // The two points of an edge key, smaller first.
 std::pair<int, int> edge_ends(std::uint64_t key) {
   return {static_cast<int>(key >> 32), static_cast<int>(key & 0xffffffffu)};

@@ -4,12 +4,21 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/mesh.hpp"
 
 namespace lq {
+
+// The key of the undirected edge between points (or model vertices) a and
+// b, for hash maps: the smaller index in the high 32 bits.
+inline std::uint64_t edge_key(int a, int b) {
+  if (a > b) std::swap(a, b);
+  return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
+}
 
 struct MeshSoup {
   std::vector<Vec3> points;

@@ -181,11 +181,6 @@ std::unordered_map<std::size_t, int> read_nodes(Gmsh& gmsh, MeshSoup& soup) {
   return index;
 }
 
-std::uint64_t edge_key(int a, int b) {
-  const auto [lo, hi] = std::minmax(a, b);
-  return (std::uint64_t(std::uint32_t(lo)) << 32) | std::uint32_t(hi);
-}
-
 // The elements of one type (2: triangle, 3: quad, 1: line) on the entities
 // of a dimension, by increasing entity tag, each with its entity tag.
 template <class Add>

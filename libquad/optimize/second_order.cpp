@@ -6,14 +6,6 @@
 #include "optimize/projection.hpp"
 
 namespace lq {
-namespace {
-
-std::uint64_t edge_key(int a, int b) {
-  const auto [lo, hi] = std::minmax(a, b);
-  return (std::uint64_t(std::uint32_t(lo)) << 32) | std::uint32_t(hi);
-}
-
-}  // namespace
 
 SecondOrderReport add_second_order_nodes(MeshSoup& soup, const Model& t0) {
   const T0Projector projector(t0);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/model.hpp"
+#include "core/soup.hpp"
 
 namespace lq::points_detail {
 
@@ -23,14 +24,14 @@ class CurveEdges {
     for (auto e : mesh.edges()) {
       if (e.deleted() || !model.is_curve(e)) continue;
       const int a = model.model_vertex(e.v0()), b = model.model_vertex(e.v1());
-      edges_[key(a, b)].push_back(e);  // edges() runs in index order: the first is the lowest
+      edges_[edge_key(a, b)].push_back(e);  // edges() runs in index order: the first is the lowest
     }
   }
 
   // Every mesh edge (one per sheet) of the model edge {a, b}; empty when none.
   const std::vector<EdgeHandle>& sheets(int a, int b) const {
     static const std::vector<EdgeHandle> none;
-    const auto it = edges_.find(key(a, b));
+    const auto it = edges_.find(edge_key(a, b));
     return it == edges_.end() ? none : it->second;
   }
   EdgeHandle canonical(int a, int b) const {
@@ -41,9 +42,6 @@ class CurveEdges {
   VertexHandle representative(int m) const { return representative_.at(m); }
 
  private:
-  static std::uint64_t key(int a, int b) {
-    return (std::uint64_t(std::uint32_t(std::min(a, b))) << 32) | std::uint32_t(std::max(a, b));
-  }
   std::vector<VertexHandle> representative_;
   std::unordered_map<std::uint64_t, std::vector<EdgeHandle>> edges_;
 };
