@@ -96,12 +96,18 @@ void write_mesh(std::ostream& out, const MeshSoup& soup, Format format, bool bin
     case Format::OFF: io::write_off(out, soup); break;
     case Format::PLY: io::write_ply(out, soup, binary); break;
     case Format::MSH: io::write_msh(out, soup, binary); break;
-    case Format::CAD: throw MeshingError("write_mesh: CAD files are read only: write .msh, .obj, .off, .ply or .stl");
+    case Format::CAD: throw MeshingError("write_mesh: CAD files are read only");
   }
 }
 
+Format output_format(const std::string& path, Format format) {
+  format = resolve(format, path);
+  if (format == Format::CAD) throw InputError(path + ": CAD files are read only: write .msh, .obj, .off, .ply or .stl");
+  return format;
+}
+
 void write_mesh(const std::string& path, const MeshSoup& soup, const WriteOptions& options) {
-  const Format format = resolve(options.format, path);
+  const Format format = output_format(path, options.format);
   if (path == "-") {
     write_mesh(std::cout, soup, format, options.binary);
     std::cout.flush();

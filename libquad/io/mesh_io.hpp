@@ -33,6 +33,11 @@ struct WriteOptions {
   bool binary = false;           // PLY and MSH: binary instead of ASCII
 };
 
+// The format write_mesh writes `path` in: `format`, or the extension's for
+// Auto ("-": OBJ). Throws InputError for an unknown extension and for a CAD
+// format, which is read only.
+Format output_format(const std::string& path, Format format = Format::Auto);
+
 // Writes to a temporary file beside `path` and renames it into place, so a
 // failure leaves nothing behind; "-" writes to standard output.
 void write_mesh(const std::string& path, const MeshSoup& soup, const WriteOptions& options = {});

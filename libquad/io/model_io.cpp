@@ -118,9 +118,7 @@ void write_model(const std::string& path, const ModelT<Mesh>& model, const Write
 }
 
 void write_model_soup(const std::string& path, MeshSoup soup, const WriteOptions& options) {
-  // The format first: a path no writer takes leaves no sidecar behind either.
-  if ((options.format == Format::Auto ? format_from_path(path) : options.format) == Format::CAD)
-    throw InputError(path + ": CAD files are read only: write .msh, .obj, .off, .ply or .stl");
+  output_format(path, options.format);  // first: a path no writer takes leaves no sidecar behind either
   if (path == "-") {
     write_mesh(path, soup, options);  // records travel inside the OBJ stream
     return;

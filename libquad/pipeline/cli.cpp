@@ -202,15 +202,11 @@ void ProgressLine::operator()(const char* stage, double done) {
 }
 
 Format check_mesh_output(const CommandLine& cmd) {
-  const std::string path = cmd.text("-o", "-");
-  Format format;
   try {
-    format = format_from_path(path);
+    return output_format(cmd.text("-o", "-"));
   } catch (const InputError& e) {
     throw UsageError(std::string("-o ") + e.what());
   }
-  if (format == Format::CAD) throw UsageError("-o " + path + ": CAD files are read only: write .msh, .obj, .off, .ply or .stl");
-  return format;
 }
 
 template <class Mesh>
