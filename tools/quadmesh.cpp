@@ -45,14 +45,13 @@ int main(int argc, char** argv) {
     options.size = lq::size_options(cmd, model);
     stats.time.push_back({"read", clock.lap()});
     const bool measure = cmd.has("--stats") || cmd.has("-v");
-    const lq::Model input = measure || order == 2 ? model : lq::Model{};
+    const lq::Model input = measure ? model : lq::Model{};
 
-    const lq::QuadModel quads = lq::run_pipeline(std::move(model), options, stats);
+    lq::Model t0;  // the classified T0 the middle nodes of --order 2 go onto
+    const lq::QuadModel quads = lq::run_pipeline(std::move(model), options, stats, order == 2 ? &t0 : nullptr);
     clock.lap();
     progress("write", 0.95);
     if (order == 2) {
-      lq::Model t0 = input;  // the surface the middle nodes go onto, classified as the pipeline did
-      lq::cli::classify_input(cmd, t0);
       lq::MeshSoup soup = lq::model_soup(quads);
       lq::add_second_order_nodes(soup, t0);  // counted in the write's time
       lq::write_model_soup(cmd.text("-o"), std::move(soup));

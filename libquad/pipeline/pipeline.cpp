@@ -166,7 +166,7 @@ bool keep_default_optimization_if_better(QuadModel& optimized, QuadModel paired,
   return true;
 }
 
-QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats) {
+QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats, Model* t0_out) {
   // The stages' shares of a typical run (bench/: the remesh and the
   // optimisation dominate); the direct method skips field, points and remesh.
   const bool frontal = options.method == Method::frontal;
@@ -229,6 +229,7 @@ QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats
 
   stats.output_vertices = quads.num_model_vertices;
   for (auto f : quads.mesh.faces()) (f.valence() == 4 ? stats.quads : stats.non_quads)++;
+  if (t0_out) *t0_out = t0;
   return quads;
 }
 

@@ -136,8 +136,10 @@ bool keep_default_optimization_if_better(QuadModel& optimized, QuadModel paired,
 // (projected onto the classified T0), with a handoff after classify, remesh
 // and pair (where a pipe rebuilds the mesh); no stage records are formatted,
 // as nothing in between is written. Fills stats (times, counts) but not the
-// quality, which the caller measures when it wants it.
-QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats);
+// quality, which the caller measures when it wants it. `t0`, when given,
+// receives the classified T0 the quads were projected onto (quadmesh
+// --order 2 puts its middle nodes on it).
+QuadModel run_pipeline(Model model, const PipelineOptions& options, Stats& stats, Model* t0 = nullptr);
 
 // The stats JSON of DESIGN.md.
 std::string stats_json(const Stats& stats);
