@@ -137,13 +137,6 @@ void measure_faces(const PolyMesh& mesh, QualityReport& report) {
   report.sj_p01 = sj[rank - 1];
 }
 
-std::string json_number(double x) {
-  if (!std::isfinite(x)) return "null";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.9g", x);
-  return buffer;
-}
-
 std::string json_histogram(const std::map<int, int>& histogram) {
   std::ostringstream out;
   out << '{';
@@ -220,6 +213,13 @@ QualityReport measure_quality(const QuadModel& model, const Model& reference, co
   report.hausdorff_rel = input.bbox_diagonal() > 0 ? report.hausdorff / input.bbox_diagonal()
                                                    : QualityReport::kUndefined;
   return report;
+}
+
+std::string json_number(double x, int digits) {
+  if (!std::isfinite(x)) return "null";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, x);
+  return buffer;
 }
 
 std::string quality_json_fields(const QualityReport& r) {

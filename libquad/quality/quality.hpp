@@ -137,6 +137,8 @@ QualityReport measure_quality(const QuadModel& model, const QualityOptions& opti
 QualityReport measure_quality(const QuadModel& model, const Model& reference,
                               const QualityOptions& options = {});
 
+// A JSON number with `digits` significant digits; null when not finite.
+std::string json_number(double x, int digits = 9);
 // The members of the stats "quality" object, without braces, in DESIGN.md's
 // key order: "sj_min": .., "sj_mean": .., "sj_p01": .., "inverted": ..,
 // "irregular_interior": .., "irregular_boundary": .., "hausdorff_rel": ..

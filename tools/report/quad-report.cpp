@@ -49,13 +49,8 @@ std::string html_text(const std::string& text) {
   return out;
 }
 
-// Shortest text that keeps float precision (the viewer draws in float32).
-std::string number(double x, int digits = 7) {
-  if (!std::isfinite(x)) return "null";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, x);
-  return buffer;
-}
+// Coordinates keep float precision (the viewer draws in float32), sj 5 digits.
+constexpr int kCoordinateDigits = 7, kSjDigits = 5;
 
 std::string file_name(const std::string& path) {
   const std::size_t slash = path.find_last_of('/');
@@ -73,7 +68,8 @@ std::string report_data(const std::string& name, const lq::QuadModel& model, con
   bool labelled = false;
   for (auto v : mesh.vertices()) {
     const lq::Vec3& p = mesh.point(v);
-    out << (v.idx() ? "," : "") << number(p[0]) << ',' << number(p[1]) << ',' << number(p[2]);
+    out << (v.idx() ? "," : "") << lq::json_number(p[0], kCoordinateDigits) << ','
+        << lq::json_number(p[1], kCoordinateDigits) << ',' << lq::json_number(p[2], kCoordinateDigits);
     copy_of_model[model.model_vertex(v)] = v.idx();
     labelled |= model.label(v) != lq::QuadModel::kNone;
   }
@@ -84,7 +80,7 @@ std::string report_data(const std::string& name, const lq::QuadModel& model, con
     if (mesh.status(f).deleted()) continue;
     faces << (first ? "" : ",") << mesh.valence(f);
     for (auto v : mesh.fv_range(f)) faces << ',' << v.idx();
-    sj << (first ? "" : ",") << number(lq::scaled_jacobian(mesh, f), 5);
+    sj << (first ? "" : ",") << lq::json_number(lq::scaled_jacobian(mesh, f), kSjDigits);
     surfaces << (first ? "" : ",") << model.surface(f);
     first = false;
   }
