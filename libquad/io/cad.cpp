@@ -181,16 +181,6 @@ std::unordered_map<std::size_t, int> read_nodes(Gmsh& gmsh, MeshSoup& soup) {
   return index;
 }
 
-// The elements of one type (2: triangle, 3: quad, 1: line) on the entities
-// of a dimension, by increasing entity tag, each with its entity tag.
-template <class Add>
-void for_each_element(Gmsh& gmsh, int dim, int type, std::size_t nodes_per_element, const Add& add) {
-  for (int tag : gmsh.entities(dim)) {
-    const std::vector<std::size_t> nodes = gmsh.element_nodes(type, tag);
-    for (std::size_t e = 0; e + nodes_per_element <= nodes.size(); e += nodes_per_element) add(tag, &nodes[e]);
-  }
-}
-
 MeshSoup triangulate(Gmsh& gmsh, const std::string& path, const CadOptions& options) {
   gmsh.open(path);
   // A .geo script may have meshed already, or set options that would make
@@ -217,37 +207,37 @@ MeshSoup triangulate(Gmsh& gmsh, const std::string& path, const CadOptions& opti
     return it->second;
   };
   // Surfaces numbered 0..n-1 by increasing tag and named by it, as the MSH
-  // reader does with an MSH file of the same mesh.
-  std::unordered_map<int, int> surface_of_tag;
-  const auto surface = [&](int tag) {
-    const auto [it, added] = surface_of_tag.emplace(tag, static_cast<int>(soup.surface_names.size()));
-    if (added) soup.surface_names.push_back(std::to_string(tag));
-    return it->second;
-  };
-  for_each_element(gmsh, 2, 2, 3, [&](int tag, const std::size_t* nodes) {
-    soup.add_face({point(nodes[0]), point(nodes[1]), point(nodes[2])}, surface(tag));
-  });
-  // Surfaces a script recombines (its Recombine constraints survive the
-  // options above) come as quads: T0 takes each as two triangles.
-  for_each_element(gmsh, 2, 3, 4, [&](int tag, const std::size_t* nodes) {
-    const int id = surface(tag);
-    soup.add_face({point(nodes[0]), point(nodes[1]), point(nodes[2])}, id);
-    soup.add_face({point(nodes[0]), point(nodes[2]), point(nodes[3])}, id);
-  });
+  // reader does with an MSH file of the same mesh. Quads come from surfaces
+  // a script recombines (its Recombine constraints survive the options
+  // above): T0 takes each as two triangles.
+  for (int tag : gmsh.entities(2)) {
+    const std::vector<std::size_t> triangles = gmsh.element_nodes(2, tag), quads = gmsh.element_nodes(3, tag);
+    if (triangles.empty() && quads.empty()) continue;
+    const int id = static_cast<int>(soup.surface_names.size());
+    soup.surface_names.push_back(std::to_string(tag));
+    for (std::size_t e = 0; e + 3 <= triangles.size(); e += 3)
+      soup.add_face({point(triangles[e]), point(triangles[e + 1]), point(triangles[e + 2])}, id);
+    for (std::size_t e = 0; e + 4 <= quads.size(); e += 4) {
+      soup.add_face({point(quads[e]), point(quads[e + 1]), point(quads[e + 2])}, id);
+      soup.add_face({point(quads[e]), point(quads[e + 2]), point(quads[e + 3])}, id);
+    }
+  }
   // CAD edges become curves, but for seams (the edge where a periodic face,
   // a cylinder's, meets itself): no feature, only the face's parametrisation.
   std::unordered_map<std::uint64_t, std::vector<int>> edge_surfaces;
   for (std::size_t f = 0; f < soup.num_faces(); ++f)
     for (int i = 0; i < 3; ++i)
       edge_surfaces[edge_key(soup.face(f)[i], soup.face(f)[(i + 1) % 3])].push_back(soup.face_surface[f]);
-  for_each_element(gmsh, 1, 1, 2, [&](int tag, const std::size_t* nodes) {
-    const int a = point(nodes[0]), b = point(nodes[1]);
-    const auto it = edge_surfaces.find(edge_key(a, b));
-    const bool seam = it != edge_surfaces.end() && it->second.size() == 2 && it->second[0] == it->second[1];
-    if (seam) return;
-    soup.lines.push_back({a, b});
-    soup.line_tag.push_back(tag);
-  });
+  for (int tag : gmsh.entities(1)) {
+    const std::vector<std::size_t> lines = gmsh.element_nodes(1, tag);
+    for (std::size_t e = 0; e + 2 <= lines.size(); e += 2) {
+      const int a = point(lines[e]), b = point(lines[e + 1]);
+      const auto it = edge_surfaces.find(edge_key(a, b));
+      if (it != edge_surfaces.end() && it->second.size() == 2 && it->second[0] == it->second[1]) continue;  // a seam
+      soup.lines.push_back({a, b});
+      soup.line_tag.push_back(tag);
+    }
+  }
   if (soup.num_faces() == 0) throw InputError(path + ": Gmsh made no surface triangles of it (a model without faces?)");
   return soup;
 }
